@@ -1,0 +1,429 @@
+"""The grasp model: contacts, the wrench matrix W_n, the external wrench g_ext and the hand.
+
+A :class:`Grasp` holds the paper's three inputs (Section II):
+
+* ``W_n`` (n_q x n_c): column i is the unit wrench ``(n_i, p_i x n_i)`` of contact i about
+  the object's reference point (eq 2);
+* ``g_ext`` (n_q): the external wrench on the object (gravity: ``m g`` at the centre of mass);
+* ``J_n theta_dot`` (n_c): the normal component of the hand's velocity at each contact, the
+  right-hand side of the kinematic constraint (3) ``W_n^T q_dot >= J_n theta_dot``.
+
+Planar grasps have n_q = 3 with wrenches ``(fx, fy, mz)`` and twists ``(vx, vy, w)``; spatial
+grasps n_q = 6 with ``(fx, fy, fz, mx, my, mz)``. Normals point into the object.
+
+>>> g = Grasp.planar([[1, 0], [-1, 0]], [[-1, 0], [1, 0]], external_wrench=[0, 0, 0])
+>>> g.wrench_matrix
+array([[-1.,  1.],
+       [ 0.,  0.],
+       [ 0.,  0.]])
+>>> g.rank, g.n_q, g.n_c
+(1, 3, 2)
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .tolerances import DEFAULT_TOLERANCES, Tolerances
+from .validation import GraspInputError, as_matrix, as_positive_number, as_vector
+
+__all__ = ["Gravity", "Grasp", "NormalizedGrasp", "null_space", "numerical_rank"]
+
+FloatArray = NDArray[np.float64]
+
+
+def numerical_rank(matrix: FloatArray, rtol: float = DEFAULT_TOLERANCES.rank) -> int:
+    """Rank by SVD, singular values below ``rtol * sigma_max`` counting as zero.
+
+    >>> numerical_rank(np.array([[1.0, 2.0], [2.0, 4.0]]))
+    1
+    """
+    if matrix.size == 0:
+        return 0
+    s = np.linalg.svd(matrix, compute_uv=False)
+    if s.size == 0 or s[0] == 0.0:
+        return 0
+    return int(np.sum(s > rtol * s[0]))
+
+
+def null_space(matrix: FloatArray, rtol: float = DEFAULT_TOLERANCES.rank) -> FloatArray:
+    """Orthonormal basis (as columns) of the null space of ``matrix``.
+
+    >>> null_space(np.array([[1.0, 1.0]])).shape
+    (2, 1)
+    """
+    rows, cols = matrix.shape
+    if cols == 0:
+        return np.zeros((0, 0))
+    if rows == 0:
+        return np.eye(cols)
+    _, s, vt = np.linalg.svd(matrix, full_matrices=True)
+    r = int(np.sum(s > rtol * s[0])) if s.size and s[0] > 0 else 0
+    return vt[r:].T.copy()
+
+
+def _cross2(p: FloatArray, n: FloatArray) -> FloatArray:
+    return p[..., 0] * n[..., 1] - p[..., 1] * n[..., 0]
+
+
+def unit_wrenches(points: FloatArray, normals: FloatArray, reference: FloatArray) -> FloatArray:
+    """The wrench matrix W_n: column i is ``(n_i, (p_i - r) x n_i)``; normals must be unit.
+
+    >>> unit_wrenches(np.array([[0.0, 1.0]]), np.array([[1.0, 0.0]]), np.zeros(2))
+    array([[ 1.],
+           [ 0.],
+           [-1.]])
+    """
+    rel = points - reference
+    if points.shape[1] == 2:
+        moments = _cross2(rel, normals)[None, :]
+    else:
+        moments = np.cross(rel, normals).T
+    return np.vstack([normals.T, moments])
+
+
+@dataclass(frozen=True)
+class Gravity:
+    """Gravity on the object: mass, centre of mass and acceleration (and optional inertia).
+
+    ``inertia`` is the rotational inertia about the centre of mass (a number for planar
+    grasps, a 3x3 matrix for spatial ones); with it the object's kinetic energy is known and
+    indeterminate velocities are resolved by least kinetic energy (SPEC.md).
+
+    >>> Gravity(2.0, [0, 0], [0, -9.81]).force
+    array([  0.  , -19.62])
+    """
+
+    mass: float
+    center_of_mass: FloatArray
+    acceleration: FloatArray
+    inertia: FloatArray | float | None = None
+
+    def __post_init__(self) -> None:
+        mass = as_positive_number(self.mass, "gravity.mass")
+        com = as_vector(self.center_of_mass, "gravity.center_of_mass")
+        if com.shape[0] not in (2, 3):
+            raise GraspInputError("gravity.center_of_mass", f"expected 2 or 3 numbers, got {com.shape[0]}")
+        acc = as_vector(self.acceleration, "gravity.acceleration", length=com.shape[0])
+        object.__setattr__(self, "mass", mass)
+        object.__setattr__(self, "center_of_mass", com)
+        object.__setattr__(self, "acceleration", acc)
+        if self.inertia is not None:
+            if com.shape[0] == 2:
+                object.__setattr__(self, "inertia", as_positive_number(self.inertia, "gravity.inertia"))
+            else:
+                inertia = as_matrix(self.inertia, "gravity.inertia", 3, 3)
+                if not np.allclose(inertia, inertia.T, rtol=1e-9, atol=1e-12 * np.abs(inertia).max()):
+                    raise GraspInputError("gravity.inertia", "must be symmetric")
+                if np.linalg.eigvalsh(inertia).min() <= 0:
+                    raise GraspInputError("gravity.inertia", "must be positive definite")
+                object.__setattr__(self, "inertia", inertia)
+
+    @property
+    def dimension(self) -> int:
+        return int(self.center_of_mass.shape[0])
+
+    @property
+    def force(self) -> FloatArray:
+        return self.mass * self.acceleration
+
+    def wrench(self, reference: FloatArray) -> FloatArray:
+        """g_ext: the weight and its moment about ``reference``."""
+        f = self.force
+        rel = self.center_of_mass - reference
+        if self.dimension == 2:
+            return np.array([f[0], f[1], rel[0] * f[1] - rel[1] * f[0]])
+        return np.concatenate([f, np.cross(rel, f)])
+
+    def mass_matrix(self, reference: FloatArray) -> FloatArray | None:
+        """M with kinetic energy ``0.5 q_dot^T M q_dot`` for twists about ``reference``."""
+        if self.inertia is None:
+            return None
+        rel = self.center_of_mass - reference
+        m = self.mass
+        if self.dimension == 2:
+            s = np.array([[-rel[1]], [rel[0]]])  # v_c = v + s * w
+            inertia = np.array([[float(self.inertia)]])  # type: ignore[arg-type]
+            d = 2
+        else:
+            x, y, z = rel
+            s = -np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])  # v_c = v + s w
+            inertia = np.asarray(self.inertia)
+            d = 3
+        top = np.hstack([m * np.eye(d), m * s])
+        bottom = np.hstack([m * s.T, m * s.T @ s + inertia])
+        return np.vstack([top, bottom])
+
+
+@dataclass(frozen=True)
+class NormalizedGrasp:
+    """The dimensionless problem the analyses solve (see :mod:`quasigrasp.tolerances`).
+
+    ``wrench_matrix = D W_n``, ``external_wrench = D g_ext / F``,
+    ``hand_normal_velocity = J_n theta_dot / V`` with ``D = diag(1, .., 1/L, ..)`` (1 on the
+    force rows, 1/L on the moment rows). A twist of the normalised problem maps back as
+    ``q_dot = V * D q_dot_n`` and intensities as ``c_n = F * c_n_normalised``.
+    """
+
+    wrench_matrix: FloatArray
+    external_wrench: FloatArray
+    hand_normal_velocity: FloatArray
+    length_scale: float
+    force_scale: float
+    velocity_scale: float
+    row_scale: FloatArray  # the diagonal of D
+
+    def twist_to_physical(self, twist: FloatArray) -> FloatArray:
+        return self.velocity_scale * self.row_scale * twist
+
+    def twist_direction_to_physical(self, twist: FloatArray) -> FloatArray:
+        return self.row_scale * twist
+
+    def intensity_to_physical(self, c: FloatArray) -> FloatArray:
+        return self.force_scale * c
+
+
+@dataclass(frozen=True)
+class Grasp:
+    """A frictionless grasp: W_n, g_ext and the hand's normal velocities (eq 2, 3).
+
+    Build one with :meth:`planar`, :meth:`spatial`, :meth:`from_matrices` or
+    :meth:`from_dict`; the constructor takes the matrices directly.
+    """
+
+    wrench_matrix: FloatArray
+    external_wrench: FloatArray
+    hand_normal_velocity: FloatArray
+    points: FloatArray | None = None
+    normals: FloatArray | None = None
+    hand_velocity: FloatArray | None = None
+    gravity: Gravity | None = None
+    reference_point: FloatArray | None = None
+    hand: Any = None
+    normal_jacobian: FloatArray | None = None
+    joint_velocity: FloatArray | None = None
+    tolerances: Tolerances = field(default=DEFAULT_TOLERANCES, compare=False)
+
+    def __post_init__(self) -> None:
+        w = as_matrix(self.wrench_matrix, "wrench_matrix")
+        n_q, n_c = w.shape
+        if n_q not in (3, 6):
+            raise GraspInputError("wrench_matrix", f"expected 3 (planar) or 6 (spatial) rows, got {n_q}")
+        if n_c == 0:
+            raise GraspInputError("contacts", "at least one contact is required")
+        norms = np.linalg.norm(w[: n_q // 2], axis=0)
+        if np.any(norms == 0.0):
+            i = int(np.argmin(norms))
+            raise GraspInputError(f"wrench_matrix column {i}", "has a zero force part (zero normal)")
+        g = as_vector(self.external_wrench, "external_wrench", length=n_q)
+        b = as_vector(self.hand_normal_velocity, "hand_normal_velocity", length=n_c)
+        for name, value in (("wrench_matrix", w), ("external_wrench", g), ("hand_normal_velocity", b)):
+            value.setflags(write=False)
+            object.__setattr__(self, name, value)
+
+    # ------------------------------------------------------------------ constructors
+    @classmethod
+    def from_matrices(
+        cls,
+        wrench_matrix: Any,
+        external_wrench: Any,
+        hand_normal_velocity: Any = None,
+        **kwargs: Any,
+    ) -> Grasp:
+        """The paper's matrix form: W_n (n_q x n_c), g_ext and J_n theta_dot (default 0).
+
+        >>> Grasp.from_matrices([[0, 0, 1], [1, 1, 0], [-1, 0, 1.75]], [0, -1, 0]).n_c
+        3
+        """
+        w = as_matrix(wrench_matrix, "wrench_matrix")
+        b = np.zeros(w.shape[1]) if hand_normal_velocity is None else hand_normal_velocity
+        return cls(w, external_wrench, b, **kwargs)
+
+    @classmethod
+    def _from_contacts(
+        cls,
+        dim: int,
+        points: Any,
+        normals: Any,
+        external_wrench: Any = None,
+        gravity: Gravity | None = None,
+        hand_velocity: Any = None,
+        reference_point: Any = None,
+        hand_normal_velocity: Any = None,
+        **kwargs: Any,
+    ) -> Grasp:
+        pts = as_matrix(points, "contacts.point", cols=dim)
+        nrm = as_matrix(normals, "contacts.normal", rows=pts.shape[0], cols=dim)
+        if pts.shape[0] == 0:
+            raise GraspInputError("contacts", "at least one contact is required")
+        lengths = np.linalg.norm(nrm, axis=1)
+        for i, length in enumerate(lengths):
+            if length == 0.0 or not np.isfinite(length):
+                raise GraspInputError(f"contacts[{i}].normal", "is zero")
+        nrm = nrm / lengths[:, None]
+        ref = np.zeros(dim) if reference_point is None else as_vector(reference_point, "reference_point", dim)
+        w = unit_wrenches(pts, nrm, ref)
+        if (external_wrench is None) == (gravity is None):
+            raise GraspInputError("external_wrench", "give exactly one of external_wrench and gravity")
+        if gravity is not None:
+            if not isinstance(gravity, Gravity):
+                raise GraspInputError("gravity", "expected a quasigrasp.Gravity")
+            if gravity.dimension != dim:
+                raise GraspInputError("gravity.center_of_mass", f"expected {dim} numbers, got {gravity.dimension}")
+            g = gravity.wrench(ref)
+        else:
+            g = as_vector(external_wrench, "external_wrench", length=w.shape[0])
+        hv = None
+        if hand_velocity is not None:
+            if hand_normal_velocity is not None:
+                raise GraspInputError("hand_velocity", "give hand_velocity or hand_normal_velocity, not both")
+            hv = as_matrix(hand_velocity, "contacts.hand_velocity", rows=pts.shape[0], cols=dim)
+            b = np.einsum("ij,ij->i", nrm, hv)
+        elif hand_normal_velocity is not None:
+            b = as_vector(hand_normal_velocity, "hand_normal_velocity", length=pts.shape[0])
+        else:
+            b = np.zeros(pts.shape[0])
+        return cls(w, g, b, points=pts, normals=nrm, hand_velocity=hv, gravity=gravity,
+                   reference_point=ref, **kwargs)
+
+    @classmethod
+    def planar(cls, points: Any, normals: Any, **kwargs: Any) -> Grasp:
+        """A planar grasp (n_q = 3) from contact points and inward normals.
+
+        Keywords: ``external_wrench`` (fx, fy, mz) or ``gravity``; ``hand_velocity`` (one
+        2-vector per contact) or ``hand_normal_velocity``; ``reference_point``.
+
+        >>> g = Grasp.planar([[0, 0]], [[0, 1]], gravity=Gravity(1.0, [0, 0.5], [0, -10]))
+        >>> g.external_wrench
+        array([  0., -10.,   0.])
+        """
+        return cls._from_contacts(2, points, normals, **kwargs)
+
+    @classmethod
+    def spatial(cls, points: Any, normals: Any, **kwargs: Any) -> Grasp:
+        """A spatial grasp (n_q = 6) from contact points and inward normals (see :meth:`planar`).
+
+        >>> Grasp.spatial([[0, 0, 0]], [[0, 0, 1]], external_wrench=[0, 0, -1, 0, 0, 0]).n_q
+        6
+        """
+        return cls._from_contacts(3, points, normals, **kwargs)
+
+    @classmethod
+    def from_dict(cls, data: Any) -> Grasp:
+        """The grasp-file form of SPEC.md (see :mod:`quasigrasp.io`)."""
+        from .io import grasp_from_dict
+
+        return grasp_from_dict(data)
+
+    def to_dict(self) -> dict[str, Any]:
+        """The grasp-file form; ``Grasp.from_dict(g.to_dict())`` gives ``g`` back."""
+        from .io import grasp_to_dict
+
+        return grasp_to_dict(self)
+
+    # ------------------------------------------------------------------ derived quantities
+    @property
+    def n_q(self) -> int:
+        return int(self.wrench_matrix.shape[0])
+
+    @property
+    def n_c(self) -> int:
+        return int(self.wrench_matrix.shape[1])
+
+    @property
+    def dimension(self) -> int:
+        """2 for planar grasps, 3 for spatial ones."""
+        return 2 if self.n_q == 3 else 3
+
+    @property
+    def rank(self) -> int:
+        """Numerical rank of W_n (on the normalised matrix, see :mod:`quasigrasp.tolerances`)."""
+        return numerical_rank(self.normalized().wrench_matrix, self.tolerances.rank)
+
+    @property
+    def null_space(self) -> FloatArray:
+        """Orthonormal basis (columns) of the null space of W_n: the squeezing intensities."""
+        return null_space(self.normalized().wrench_matrix, self.tolerances.rank)
+
+    @property
+    def left_null_space(self) -> FloatArray:
+        """Basis of the twists q_dot with W_n^T q_dot = 0 (physical units, unit length)."""
+        ng = self.normalized()
+        basis = null_space(ng.wrench_matrix.T, self.tolerances.rank)
+        phys = ng.row_scale[:, None] * basis
+        if phys.size:
+            phys = phys / np.linalg.norm(phys, axis=0)
+        return phys
+
+    @property
+    def mass_matrix(self) -> FloatArray | None:
+        """The object's mass matrix about the reference point, when gravity gives inertia."""
+        if self.gravity is None:
+            return None
+        ref = self.reference_point if self.reference_point is not None else np.zeros(self.dimension)
+        return self.gravity.mass_matrix(ref)
+
+    def normalized(self) -> NormalizedGrasp:
+        """The dimensionless problem of :mod:`quasigrasp.tolerances` (cached)."""
+        cached = self.__dict__.get("_normalized")
+        if cached is not None:
+            return cached
+        w = self.wrench_matrix
+        half = self.n_q // 2
+        force_part = np.abs(w[:half]).max()
+        moment_part = np.abs(w[half:]).max()
+        length = moment_part / force_part if moment_part > 0.0 else 1.0
+        row_scale = np.concatenate([np.ones(half), np.full(half, 1.0 / length)])
+        wn = row_scale[:, None] * w
+        gs = row_scale * self.external_wrench
+        force = float(np.abs(gs).max())
+        force = force if force > 0.0 else 1.0
+        b = self.hand_normal_velocity
+        vel = float(np.abs(b).max())
+        vel = vel if vel > 0.0 else 1.0
+        result = NormalizedGrasp(wn, gs / force, b / vel, float(length), force, vel, row_scale)
+        object.__setattr__(self, "_normalized", result)
+        return result
+
+    def with_changes(self, **changes: Any) -> Grasp:
+        """A copy with some matrices replaced (e.g. another external wrench)."""
+        data = {
+            "wrench_matrix": self.wrench_matrix,
+            "external_wrench": self.external_wrench,
+            "hand_normal_velocity": self.hand_normal_velocity,
+            "points": self.points,
+            "normals": self.normals,
+            "hand_velocity": self.hand_velocity,
+            "gravity": self.gravity,
+            "reference_point": self.reference_point,
+            "hand": self.hand,
+            "normal_jacobian": self.normal_jacobian,
+            "joint_velocity": self.joint_velocity,
+            "tolerances": self.tolerances,
+        }
+        data.update(changes)
+        return Grasp(**data)
+
+    def permuted(self, order: Any) -> Grasp:
+        """The same grasp with its contacts listed in ``order``."""
+        idx = np.asarray(order, dtype=int)
+        if sorted(idx.tolist()) != list(range(self.n_c)):
+            raise GraspInputError("order", f"must be a permutation of 0..{self.n_c - 1}")
+
+        def pick(a: FloatArray | None) -> FloatArray | None:
+            return None if a is None else a[idx]
+
+        nj = None if self.normal_jacobian is None else self.normal_jacobian[idx]
+        return self.with_changes(
+            wrench_matrix=self.wrench_matrix[:, idx],
+            hand_normal_velocity=self.hand_normal_velocity[idx],
+            points=pick(self.points),
+            normals=pick(self.normals),
+            hand_velocity=pick(self.hand_velocity),
+            normal_jacobian=nj,
+            hand=None,
+        )

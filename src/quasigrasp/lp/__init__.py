@@ -1,0 +1,35 @@
+"""The LP engine: one interface (:mod:`.problem`), HiGHS as the reference engine.
+
+``solve(problem, engine="highs")`` is the one entry point the analyses use, so that a
+faster engine can slot in behind it.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+from .problem import KKTResiduals, LinearProgram, LPSolution, LPStatus
+
+__all__ = ["KKTResiduals", "LPSolution", "LPStatus", "LinearProgram", "register_engine", "solve"]
+
+_ENGINES: dict[str, Callable[[LinearProgram], LPSolution]] = {}
+
+
+def register_engine(name: str, func: Callable[[LinearProgram], LPSolution]) -> None:
+    """Make ``func`` available as ``solve(problem, engine=name)``."""
+    _ENGINES[name] = func
+
+
+def solve(problem: LinearProgram, engine: str = "highs") -> LPSolution:
+    """Solve ``problem`` with the named engine ("highs" is always there)."""
+    if engine == "highs":
+        from .highs import solve_highs
+
+        return solve_highs(problem)
+    if engine not in _ENGINES and engine == "fast":
+        from . import fast  # noqa: F401  (registers itself)
+    try:
+        func = _ENGINES[engine]
+    except KeyError:
+        raise ValueError(f"engine: unknown LP engine {engine!r} (known: highs, {', '.join(_ENGINES)})") from None
+    return func(problem)

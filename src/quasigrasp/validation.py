@@ -1,0 +1,112 @@
+"""Argument checking shared by every entry point.
+
+Every function here raises :class:`GraspInputError` (a :class:`ValueError`) whose message
+starts with the name of the offending field, so the command line can print it as one line.
+
+>>> as_vector([1, 2], "external_wrench", length=3)
+Traceback (most recent call last):
+...
+quasigrasp.validation.GraspInputError: external_wrench: expected 3 numbers, got 2
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+__all__ = [
+    "GraspInputError",
+    "as_matrix",
+    "as_positive_number",
+    "as_vector",
+    "check_keys",
+]
+
+FloatArray = NDArray[np.float64]
+
+
+class GraspInputError(ValueError):
+    """Bad input: the message names the field, e.g. ``contacts[2].normal: is zero``."""
+
+    def __init__(self, field: str, problem: str) -> None:
+        self.field = field
+        self.problem = problem
+        super().__init__(f"{field}: {problem}")
+
+
+def _to_float_array(value: Any, field: str) -> FloatArray:
+    if isinstance(value, str | bytes | Mapping):
+        raise GraspInputError(field, f"expected numbers, got {type(value).__name__}")
+    if isinstance(value, bool):
+        raise GraspInputError(field, "expected numbers, got a boolean")
+    try:
+        arr = np.asarray(value)
+    except (ValueError, TypeError) as exc:  # ragged lists
+        raise GraspInputError(field, f"expected a rectangular array of numbers ({exc})") from None
+    if arr.dtype == object or arr.dtype.kind not in "biuf":
+        raise GraspInputError(field, "expected a rectangular array of numbers")
+    if arr.dtype.kind == "b":
+        raise GraspInputError(field, "expected numbers, got booleans")
+    arr = arr.astype(np.float64)
+    if not np.all(np.isfinite(arr)):
+        raise GraspInputError(field, "contains a non-finite number (nan or inf)")
+    return arr
+
+
+def as_vector(value: Any, field: str, length: int | None = None) -> FloatArray:
+    """A finite 1-D float array, optionally of a given length."""
+    arr = _to_float_array(value, field)
+    if arr.ndim != 1:
+        raise GraspInputError(field, f"expected a list of numbers, got an array of shape {arr.shape}")
+    if length is not None and arr.shape[0] != length:
+        raise GraspInputError(field, f"expected {length} numbers, got {arr.shape[0]}")
+    return arr
+
+
+def as_matrix(
+    value: Any, field: str, rows: int | None = None, cols: int | None = None
+) -> FloatArray:
+    """A finite 2-D float array, optionally with a given number of rows and columns."""
+    arr = _to_float_array(value, field)
+    if arr.ndim != 2:
+        raise GraspInputError(field, f"expected a matrix (list of rows), got shape {arr.shape}")
+    if rows is not None and arr.shape[0] != rows:
+        raise GraspInputError(field, f"expected {rows} rows, got {arr.shape[0]}")
+    if cols is not None and arr.shape[1] != cols:
+        raise GraspInputError(field, f"expected {cols} columns, got {arr.shape[1]}")
+    return arr
+
+
+def as_positive_number(value: Any, field: str) -> float:
+    """A finite number > 0."""
+    if isinstance(value, bool) or not isinstance(value, int | float | np.integer | np.floating):
+        raise GraspInputError(field, f"expected a number, got {type(value).__name__}")
+    x = float(value)
+    if not math.isfinite(x):
+        raise GraspInputError(field, "is not finite")
+    if x <= 0.0:
+        raise GraspInputError(field, f"must be positive, got {x:g}")
+    return x
+
+
+def check_keys(
+    mapping: Any, field: str, allowed: set[str], required: set[str] = frozenset()  # type: ignore[assignment]
+) -> Mapping[str, Any]:
+    """A mapping with no unknown keys and all required ones."""
+    if not isinstance(mapping, Mapping):
+        raise GraspInputError(field, f"expected an object, got {type(mapping).__name__}")
+    for key in mapping:
+        if not isinstance(key, str):
+            raise GraspInputError(field, f"keys must be strings, got {key!r}")
+        if key not in allowed:
+            hint = ", ".join(sorted(allowed))
+            name = f"{field}.{key}" if field else key
+            raise GraspInputError(name, f"unknown key (allowed: {hint})")
+    for key in sorted(required):
+        if key not in mapping:
+            raise GraspInputError(f"{field}.{key}" if field else key, "is required")
+    return mapping
