@@ -83,7 +83,7 @@ def unit_wrenches(points: FloatArray, normals: FloatArray, reference: FloatArray
         moments = _cross2(rel, normals)[None, :]
     else:
         moments = np.cross(rel, normals).T
-    return np.vstack([normals.T, moments])
+    return np.vstack([normals.T, moments]) + 0.0
 
 
 @dataclass(frozen=True)
@@ -136,8 +136,8 @@ class Gravity:
         f = self.force
         rel = self.center_of_mass - reference
         if self.dimension == 2:
-            return np.array([f[0], f[1], rel[0] * f[1] - rel[1] * f[0]])
-        return np.concatenate([f, np.cross(rel, f)])
+            return np.array([f[0], f[1], rel[0] * f[1] - rel[1] * f[0]]) + 0.0
+        return np.concatenate([f, np.cross(rel, f)]) + 0.0
 
     def mass_matrix(self, reference: FloatArray) -> FloatArray | None:
         """M with kinetic energy ``0.5 q_dot^T M q_dot`` for twists about ``reference``."""
@@ -215,7 +215,7 @@ class Grasp:
             raise GraspInputError("wrench_matrix", f"expected 3 (planar) or 6 (spatial) rows, got {n_q}")
         if n_c == 0:
             raise GraspInputError("contacts", "at least one contact is required")
-        norms = np.linalg.norm(w[: n_q // 2], axis=0)
+        norms = np.linalg.norm(w[: (2 if n_q == 3 else 3)], axis=0)
         if np.any(norms == 0.0):
             i = int(np.argmin(norms))
             raise GraspInputError(f"wrench_matrix column {i}", "has a zero force part (zero normal)")
@@ -373,11 +373,11 @@ class Grasp:
         if cached is not None:
             return cached
         w = self.wrench_matrix
-        half = self.n_q // 2
-        force_part = np.abs(w[:half]).max()
-        moment_part = np.abs(w[half:]).max()
+        nf = 2 if self.n_q == 3 else 3  # force rows; the rest are moment rows
+        force_part = np.abs(w[:nf]).max()
+        moment_part = np.abs(w[nf:]).max()
         length = moment_part / force_part if moment_part > 0.0 else 1.0
-        row_scale = np.concatenate([np.ones(half), np.full(half, 1.0 / length)])
+        row_scale = np.concatenate([np.ones(nf), np.full(self.n_q - nf, 1.0 / length)])
         wn = row_scale[:, None] * w
         gs = row_scale * self.external_wrench
         force = float(np.abs(gs).max())

@@ -1,0 +1,271 @@
+"""Strong force closure: Theorem 3, the LP (37)–(39) and its two-stage measure (Section III-C).
+
+With ``c_row = -W_n^+ g_ext`` fixed (Theorem 3's proof), the printed test is
+
+    max 1^T c_null   s.t.   W_n c_null = 0                      (22)
+                            c_row + c_null >= 0                 (23), with (38) implied
+                            c_null >= 0                         (39)
+                            A c_null >= h                       (28)   default box
+
+The yes/no answer follows Theorem 3 itself, which does not depend on the size of g_ext:
+the grasp has strong force closure iff it has no form closure, is in equilibrium
+(``W_n c_row = -g_ext``), and some nonnegative null vector of W_n is positive on every
+contact where c_row is negative. The set of contacts on which *some* nonnegative null
+vector is positive (the "squeezable" contacts, whose intensities can grow without bound) is
+found exactly by one LP (:func:`squeezable_contacts`); the paper's brute force, one LP per
+contact maximising its own null intensity, is :func:`max_null_intensities`.
+
+The two-stage measure: stage 1 finds the squeezable set S, stage 2 is the form-closure LP
+with the slack d on S only: ``max d  s.t.  W c = 0, c_i >= d (i in S), c >= 0, box``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from ..grasp import Grasp
+from ..lp import LinearProgram, LPStatus, solve
+from ..validation import GraspInputError
+from .form import FormClosureResult, Normalization, form_closure
+
+__all__ = [
+    "StrongForceClosureResult",
+    "closure_type",
+    "max_null_intensities",
+    "squeezable_contacts",
+    "strong_force_closure",
+]
+
+FloatArray = NDArray[np.float64]
+
+
+def squeezable_contacts(w: FloatArray, engine: str = "highs", tol: float = 1e-9) -> NDArray[np.bool_]:
+    """Contacts i for which some c >= 0 with ``W c = 0`` has ``c_i > 0``, from one LP.
+
+    ``max 1^T t  s.t.  W c = 0,  c - t >= 0,  0 <= t <= 1,  c >= 0``: the set of null
+    vectors is a cone, so at the optimum t is exactly the indicator of the largest support.
+
+    >>> squeezable_contacts(np.array([[1.0, -1.0, 0.0], [0.0, 0.0, 1.0], [0.0, 0.0, 0.0]]))
+    array([ True,  True, False])
+    """
+    n_q, n_c = w.shape
+    cost = np.concatenate([np.zeros(n_c), -np.ones(n_c)])
+    a = np.vstack([np.hstack([w, np.zeros((n_q, n_c))]), np.hstack([np.eye(n_c), -np.eye(n_c)])])
+    row_lower = np.concatenate([np.zeros(n_q), np.zeros(n_c)])
+    row_upper = np.concatenate([np.zeros(n_q), np.full(n_c, np.inf)])
+    col_lower = np.zeros(2 * n_c)
+    col_upper = np.concatenate([np.full(n_c, np.inf), np.ones(n_c)])
+    sol = solve(LinearProgram(cost, a, row_lower, row_upper, col_lower, col_upper), engine)
+    if sol.status is not LPStatus.OPTIMAL:
+        raise RuntimeError(f"squeezable-contacts LP: solver returned {sol.status.value} {sol.message}")
+    return sol.x[n_c:] > 0.5
+
+
+def max_null_intensities(w: FloatArray, engine: str = "highs") -> FloatArray:
+    """For each contact i, ``max c_i  s.t.  W c = 0,  0 <= c <= 1`` (the paper's brute force
+    after Table II, for nullity > 1). Positive entries are the squeezable contacts.
+
+    >>> max_null_intensities(np.array([[1.0, -1.0], [0.0, 0.0], [0.0, 0.0]]))
+    array([1., 1.])
+    """
+    n_q, n_c = w.shape
+    out = np.zeros(n_c)
+    for i in range(n_c):
+        cost = np.zeros(n_c)
+        cost[i] = -1.0
+        sol = solve(LinearProgram(cost, w, np.zeros(n_q), np.zeros(n_q), np.zeros(n_c), np.ones(n_c)), engine)
+        if sol.status is not LPStatus.OPTIMAL:
+            raise RuntimeError(f"max-null-intensity LP {i}: solver returned {sol.status.value}")
+        out[i] = max(0.0, -sol.objective)
+    return out
+
+
+def _box_or_rows(
+    n_c: int, normalization: Normalization | None, lower: FloatArray
+) -> tuple[list[FloatArray], list[FloatArray], list[FloatArray], FloatArray, FloatArray]:
+    """Bounds for ``lower <= c`` with either the box ``c <= 1`` or the rows ``A c >= h``."""
+    rows: list[FloatArray] = []
+    lo: list[FloatArray] = []
+    up: list[FloatArray] = []
+    col_upper = np.ones(n_c) if normalization is None else np.full(n_c, np.inf)
+    if normalization is not None:
+        rows.append(normalization.A)
+        lo.append(normalization.h)
+        up.append(np.full(normalization.A.shape[0], np.inf))
+    return rows, lo, up, lower, col_upper
+
+
+def _clean(x: FloatArray, tiny: float = 1e-12) -> FloatArray:
+    """A copy with |x_i| < tiny set to 0 (no -0.0 or 1e-17 noise in reports)."""
+    out = np.where(np.abs(x) < tiny, 0.0, x)
+    return out + 0.0
+
+
+def strong_force_closure_lp(
+    w: FloatArray, c_row: FloatArray, normalization: Normalization | None = None
+) -> LinearProgram:
+    """The LP (37), (22), (23), (39), (28) with c_row fixed; variables c_null."""
+    n_q, n_c = w.shape
+    rows, lo, up, col_lower, col_upper = _box_or_rows(n_c, normalization, np.maximum(0.0, -c_row))
+    a = np.vstack([w, *rows]) if rows else w
+    row_lower = np.concatenate([np.zeros(n_q), *lo])
+    row_upper = np.concatenate([np.zeros(n_q), *up])
+    return LinearProgram(-np.ones(n_c), a, row_lower, row_upper, col_lower, col_upper)
+
+
+def two_stage_measure(
+    w: FloatArray, support: NDArray[np.bool_], normalization: Normalization | None = None,
+    engine: str = "highs",
+) -> tuple[float, FloatArray]:
+    """Stage 2 of the quantitative test: ``max d`` with ``c_i >= d`` on ``support`` only."""
+    n_q, n_c = w.shape
+    if not support.any():
+        return 0.0, np.zeros(n_c)
+    rows, lo, up, col_lower, col_upper = _box_or_rows(n_c, normalization, np.zeros(n_c))
+    k = int(support.sum())
+    sel = np.zeros((k, n_c))
+    sel[np.arange(k), np.flatnonzero(support)] = 1.0
+    blocks = [np.hstack([w, np.zeros((n_q, 1))]), np.hstack([sel, -np.ones((k, 1))])]
+    blocks += [np.hstack([r, np.zeros((r.shape[0], 1))]) for r in rows]
+    row_lower = np.concatenate([np.zeros(n_q), np.zeros(k), *lo])
+    row_upper = np.concatenate([np.zeros(n_q), np.full(k, np.inf), *up])
+    cost = np.zeros(n_c + 1)
+    cost[-1] = -1.0
+    lp = LinearProgram(cost, np.vstack(blocks), row_lower, row_upper,
+                       np.concatenate([col_lower, [0.0]]), np.concatenate([col_upper, [np.inf]]))
+    sol = solve(lp, engine)
+    if sol.status is LPStatus.UNBOUNDED:
+        raise GraspInputError("normalization", "(A, h) does not bound the LP (28)")
+    if sol.status is not LPStatus.OPTIMAL:
+        raise RuntimeError(f"two-stage measure LP: solver returned {sol.status.value}")
+    return max(0.0, float(sol.x[-1])), _clean(sol.x[:n_c])
+
+
+@dataclass(frozen=True)
+class StrongForceClosureResult:
+    """Outcome of the strong-force-closure test.
+
+    ``strong_force_closure`` follows Theorem 3. ``objective``/``null_intensities`` are the
+    printed LP (37)'s (nan/None when ``lp_feasible`` is False: the box (28) cannot hold
+    ``c_row + c_null >= 0``, although Theorem 3 may hold). ``row_intensities`` is c_row
+    (physical units); ``squeezable`` the contacts whose intensities can grow without bound;
+    ``max_null_intensities`` the per-contact brute-force LP values; ``measure`` the two-stage
+    quantitative measure (0 without squeezable contacts).
+    """
+
+    strong_force_closure: bool
+    objective: float
+    null_intensities: FloatArray | None
+    lp_feasible: bool
+    row_intensities: FloatArray
+    in_equilibrium: bool
+    squeezable: NDArray[np.bool_]
+    max_null_intensities: FloatArray | None
+    measure: float
+    measure_intensities: FloatArray
+    nullity: int
+    form_closure: bool
+    reason: str
+
+    def to_dict(self) -> dict[str, object]:
+        return {
+            "strong_force_closure": self.strong_force_closure,
+            "objective": None if not self.lp_feasible else self.objective,
+            "null_intensities": None if self.null_intensities is None else self.null_intensities.tolist(),
+            "lp_feasible": self.lp_feasible,
+            "row_intensities": self.row_intensities.tolist(),
+            "in_equilibrium": self.in_equilibrium,
+            "squeezable": self.squeezable.tolist(),
+            "max_null_intensities": None if self.max_null_intensities is None
+            else self.max_null_intensities.tolist(),
+            "measure": self.measure,
+            "nullity": self.nullity,
+            "reason": self.reason,
+        }
+
+
+def strong_force_closure(
+    grasp: Grasp,
+    normalization: tuple[ArrayLike, ArrayLike] | Normalization | None = None,
+    engine: str = "highs",
+    form: FormClosureResult | None = None,
+    per_contact: bool = True,
+) -> StrongForceClosureResult:
+    """The strong-force-closure test (Theorem 3, LP (37)–(39)) and its two-stage measure.
+
+    Table II's square, a = 0.4 (gravity on contact 1):
+
+    >>> g = Grasp.from_matrices([[0, -1, -1, 1], [1, 0, 0, 0], [0, -1, 1, 0.4]], [0, -1, 0])
+    >>> r = strong_force_closure(g)
+    >>> r.strong_force_closure, round(r.objective, 6), r.null_intensities.round(6).tolist()
+    (True, 2.0, [0.0, 0.7, 0.3, 1.0])
+    """
+    tol = grasp.tolerances
+    ng = grasp.normalized()
+    w = ng.wrench_matrix
+    n_q, n_c = w.shape
+    if normalization is not None and not isinstance(normalization, Normalization):
+        if not isinstance(normalization, tuple | list) or len(normalization) != 2:
+            raise GraspInputError("normalization", "expected a pair (A, h)")
+        normalization = Normalization.of(normalization[0], normalization[1], n_c)
+    if form is None:
+        form = form_closure(grasp, normalization, engine)
+    c_row_n = -np.linalg.pinv(w) @ ng.external_wrench
+    residual = float(np.max(np.abs(w @ c_row_n + ng.external_wrench)))
+    in_equilibrium = residual <= max(tol.feasibility, 1e-7)
+    nullity = n_c - form.rank
+    squeeze = squeezable_contacts(w, engine)
+    negative = c_row_n < -tol.positive
+    covered = bool(np.all(squeeze[negative]))
+    sol = solve(strong_force_closure_lp(w, c_row_n, normalization), engine)
+    if sol.status is LPStatus.UNBOUNDED:
+        raise GraspInputError("normalization", "(A, h) does not bound the LP (28)")
+    lp_feasible = sol.status is LPStatus.OPTIMAL
+    objective = -sol.objective if lp_feasible else float("nan")
+    c_null = _clean(sol.x) if lp_feasible else None
+    if lp_feasible and abs(objective) <= tol.positive:
+        objective = 0.0
+    measure, measure_c = two_stage_measure(w, squeeze, normalization, engine)
+    per = max_null_intensities(w, engine) if per_contact else None
+
+    if form.form_closure:
+        sfc, reason = False, "the grasp has form closure (strong force closure excludes it)"
+    elif not in_equilibrium:
+        sfc, reason = False, "no equilibrium: g_ext is not in the range of W_n"
+    elif not squeeze.any():
+        sfc, reason = False, "no nonnegative null vector of W_n: no intensity can grow without bound"
+    elif not covered:
+        bad = np.flatnonzero(negative & ~squeeze).tolist()
+        sfc, reason = False, f"c_row is negative on contacts {bad}, which cannot be squeezed"
+    else:
+        sfc = True
+        reason = "contacts " + str(np.flatnonzero(squeeze).tolist()) + " can be squeezed without bound"
+        if not lp_feasible:
+            reason += " (the printed LP (37) is infeasible within the box (28) for this g_ext)"
+    return StrongForceClosureResult(
+        strong_force_closure=sfc,
+        objective=objective,
+        null_intensities=c_null,
+        lp_feasible=lp_feasible,
+        row_intensities=ng.intensity_to_physical(c_row_n),
+        in_equilibrium=in_equilibrium,
+        squeezable=squeeze,
+        max_null_intensities=per,
+        measure=measure if sfc or form.form_closure else 0.0,
+        measure_intensities=measure_c,
+        nullity=nullity,
+        form_closure=form.form_closure,
+        reason=reason,
+    )
+
+
+def closure_type(form: FormClosureResult, strong: StrongForceClosureResult) -> str:
+    """SPEC.md's classification: "form", "strong_force" or "force"."""
+    if form.form_closure:
+        return "form"
+    if strong.strong_force_closure:
+        return "strong_force"
+    return "force"

@@ -1,0 +1,229 @@
+"""Grasp files (JSON, or YAML) and their dictionary form (SPEC.md, "Grasp file").
+
+Contact form::
+
+    {"dimension": 2,
+     "contacts": [{"point": [x, y], "normal": [nx, ny], "hand_velocity": [vx, vy]}, ...],
+     "external_wrench": [fx, fy, mz]        # or "gravity": {"mass", "center_of_mass",
+                                            #   "acceleration", "inertia" (optional)}
+     "reference_point": [x, y]}             # optional, default the origin
+
+Hand form (issue 3): instead of ``hand_velocity`` every contact may carry its hand point
+Jacobian ``"jacobian"`` (d x n_theta, the velocity of the hand's material point at the
+contact per unit joint velocity), with a top-level ``"joint_velocity"`` (n_theta): then
+row i of J_n is ``n_i^T J_i`` and ``J_n theta_dot`` is the right-hand side of (3).
+
+Matrix form (the paper's examples)::
+
+    {"wrench_matrix": [[...], ...], "external_wrench": [...], "hand_normal_velocity": [...]}
+
+Optional everywhere: ``"name"`` and ``"description"`` (strings, ignored by the analyses).
+
+>>> d = {"dimension": 2, "contacts": [{"point": [0, 0], "normal": [0, 1]}],
+...      "external_wrench": [0, -1, 0]}
+>>> grasp_from_dict(d).n_c
+1
+>>> grasp_from_dict({"dimension": 2, "contacts": []})
+Traceback (most recent call last):
+...
+quasigrasp.validation.GraspInputError: contacts: at least one contact is required
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .grasp import Grasp, Gravity
+from .validation import GraspInputError, as_matrix, as_vector, check_keys
+
+__all__ = ["grasp_from_dict", "grasp_to_dict", "load_grasp", "read_grasp_data", "save_grasp"]
+
+_CONTACT_FORM = {"dimension", "contacts", "external_wrench", "gravity", "reference_point",
+                 "joint_velocity", "name", "description"}
+_MATRIX_FORM = {"wrench_matrix", "external_wrench", "hand_normal_velocity", "name", "description"}
+_CONTACT_KEYS = {"point", "normal", "hand_velocity", "jacobian"}
+_GRAVITY_KEYS = {"mass", "center_of_mass", "acceleration", "inertia"}
+
+
+def _gravity_from_dict(data: Any, dim: int) -> Gravity:
+    check_keys(data, "gravity", _GRAVITY_KEYS, {"mass", "center_of_mass", "acceleration"})
+    com = as_vector(data["center_of_mass"], "gravity.center_of_mass", length=dim)
+    acc = as_vector(data["acceleration"], "gravity.acceleration", length=dim)
+    return Gravity(data["mass"], com, acc, data.get("inertia"))
+
+
+def _check_text(data: Mapping[str, Any], key: str) -> None:
+    if key in data and not isinstance(data[key], str):
+        raise GraspInputError(key, "expected a string")
+
+
+def grasp_from_dict(data: Any) -> Grasp:
+    """A :class:`~quasigrasp.grasp.Grasp` from the file's dictionary; bad input raises
+    :class:`~quasigrasp.validation.GraspInputError` naming the field."""
+    if not isinstance(data, Mapping):
+        raise GraspInputError("grasp", f"expected a JSON object, got {type(data).__name__}")
+    for key in ("name", "description"):
+        _check_text(data, key)
+    if "wrench_matrix" in data:
+        check_keys(data, "", _MATRIX_FORM, {"wrench_matrix", "external_wrench"})
+        w = as_matrix(data["wrench_matrix"], "wrench_matrix")
+        if w.shape[0] not in (3, 6):
+            raise GraspInputError("wrench_matrix", f"expected 3 (planar) or 6 (spatial) rows, got {w.shape[0]}")
+        if w.shape[1] == 0:
+            raise GraspInputError("wrench_matrix", "has no columns (no contacts)")
+        g = as_vector(data["external_wrench"], "external_wrench", length=w.shape[0])
+        b = data.get("hand_normal_velocity")
+        b = None if b is None else as_vector(b, "hand_normal_velocity", length=w.shape[1])
+        return Grasp.from_matrices(w, g, b)
+
+    check_keys(data, "", _CONTACT_FORM, {"dimension", "contacts"})
+    dim = data["dimension"]
+    if isinstance(dim, bool) or dim not in (2, 3):
+        raise GraspInputError("dimension", f"expected 2 (planar) or 3 (spatial), got {dim!r}")
+    contacts = data["contacts"]
+    if not isinstance(contacts, list):
+        raise GraspInputError("contacts", "expected a list of contacts")
+    if not contacts:
+        raise GraspInputError("contacts", "at least one contact is required")
+    points, normals, hand_v, jacobians = [], [], [], []
+    for i, c in enumerate(contacts):
+        check_keys(c, f"contacts[{i}]", _CONTACT_KEYS, {"point", "normal"})
+        points.append(as_vector(c["point"], f"contacts[{i}].point", length=dim))
+        n = as_vector(c["normal"], f"contacts[{i}].normal", length=dim)
+        if not np.any(n):
+            raise GraspInputError(f"contacts[{i}].normal", "is zero")
+        normals.append(n)
+        if "hand_velocity" in c and "jacobian" in c:
+            raise GraspInputError(f"contacts[{i}]", "give hand_velocity or jacobian, not both")
+        hv = c.get("hand_velocity")
+        hand_v.append(np.zeros(dim) if hv is None else as_vector(hv, f"contacts[{i}].hand_velocity", dim))
+        jacobians.append(c.get("jacobian"))
+    has_jac = [j is not None for j in jacobians]
+    if any(has_jac) and not all(has_jac):
+        i = has_jac.index(False)
+        raise GraspInputError(f"contacts[{i}].jacobian", "is missing (all contacts or none carry one)")
+    if "external_wrench" in data and "gravity" in data:
+        raise GraspInputError("external_wrench", "give external_wrench or gravity, not both")
+    if "external_wrench" not in data and "gravity" not in data:
+        raise GraspInputError("external_wrench", "give external_wrench or gravity")
+    kwargs: dict[str, Any] = {}
+    if "gravity" in data:
+        kwargs["gravity"] = _gravity_from_dict(data["gravity"], dim)
+    else:
+        kwargs["external_wrench"] = data["external_wrench"]
+    if "reference_point" in data:
+        kwargs["reference_point"] = as_vector(data["reference_point"], "reference_point", dim)
+    pts, nrm = np.array(points), np.array(normals)
+    if all(has_jac):
+        if "joint_velocity" not in data:
+            raise GraspInputError("joint_velocity", "is required when contacts carry a jacobian")
+        theta_dot = as_vector(data["joint_velocity"], "joint_velocity")
+        rows = []
+        for i, j in enumerate(jacobians):
+            jac = as_matrix(j, f"contacts[{i}].jacobian", rows=dim, cols=theta_dot.shape[0])
+            rows.append((nrm[i] / np.linalg.norm(nrm[i])) @ jac)
+        jn = np.array(rows)
+        kwargs["hand_normal_velocity"] = jn @ theta_dot
+        kwargs["normal_jacobian"] = jn
+        kwargs["joint_velocity"] = theta_dot
+    else:
+        if "joint_velocity" in data:
+            raise GraspInputError("joint_velocity", "needs a jacobian on every contact")
+        if any(hv is not None and np.any(hv) for hv in hand_v):
+            kwargs["hand_velocity"] = np.array(hand_v)
+    factory = Grasp.planar if dim == 2 else Grasp.spatial
+    return factory(pts, nrm, **kwargs)
+
+
+def grasp_to_dict(grasp: Grasp) -> dict[str, Any]:
+    """The file form of ``grasp`` (contact form when it has points, else matrix form)."""
+    if grasp.points is None or grasp.normals is None:
+        return {
+            "wrench_matrix": grasp.wrench_matrix.tolist(),
+            "external_wrench": grasp.external_wrench.tolist(),
+            "hand_normal_velocity": grasp.hand_normal_velocity.tolist(),
+        }
+    out: dict[str, Any] = {"dimension": grasp.dimension, "contacts": []}
+    for i in range(grasp.n_c):
+        c: dict[str, Any] = {"point": grasp.points[i].tolist(), "normal": grasp.normals[i].tolist()}
+        if grasp.hand_velocity is not None:
+            c["hand_velocity"] = grasp.hand_velocity[i].tolist()
+        out["contacts"].append(c)
+    if grasp.normal_jacobian is not None and grasp.joint_velocity is not None:
+        # the per-contact Jacobians are not kept; write the equivalent normal rows as
+        # Jacobians n_i n_i^T-free form: J_i = n_i (row of J_n), so n_i^T J_i = J_n[i]
+        for i, c in enumerate(out["contacts"]):
+            c["jacobian"] = np.outer(grasp.normals[i], grasp.normal_jacobian[i]).tolist()
+        out["joint_velocity"] = grasp.joint_velocity.tolist()
+    elif grasp.hand_velocity is None and np.any(grasp.hand_normal_velocity):
+        for i, c in enumerate(out["contacts"]):
+            c["hand_velocity"] = (grasp.normals[i] * grasp.hand_normal_velocity[i]).tolist()
+    if grasp.gravity is not None:
+        gv = grasp.gravity
+        gd: dict[str, Any] = {"mass": gv.mass, "center_of_mass": gv.center_of_mass.tolist(),
+                              "acceleration": gv.acceleration.tolist()}
+        if gv.inertia is not None:
+            gd["inertia"] = np.asarray(gv.inertia).tolist()
+        out["gravity"] = gd
+    else:
+        out["external_wrench"] = grasp.external_wrench.tolist()
+    if grasp.reference_point is not None and np.any(grasp.reference_point):
+        out["reference_point"] = grasp.reference_point.tolist()
+    return out
+
+
+def read_grasp_data(path: str | Path) -> Any:
+    """The parsed content of a grasp file (JSON, or YAML for .yaml/.yml)."""
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise GraspInputError("file", f"{p}: no such file") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise GraspInputError("file", f"{p}: cannot be read ({exc.__class__.__name__})") from None
+    if p.suffix.lower() in (".yaml", ".yml"):
+        import yaml
+
+        try:
+            return yaml.safe_load(text)
+        except yaml.YAMLError as exc:
+            line = getattr(getattr(exc, "problem_mark", None), "line", None)
+            where = f" at line {line + 1}" if line is not None else ""
+            raise GraspInputError("file", f"{p}: malformed YAML{where}") from None
+    try:
+        return json.loads(text, parse_constant=_reject_constant)
+    except json.JSONDecodeError as exc:
+        raise GraspInputError("file", f"{p}: malformed JSON at line {exc.lineno} column {exc.colno}: {exc.msg}") from None
+
+
+def _reject_constant(name: str) -> float:
+    raise GraspInputError("file", f"non-finite number {name} is not allowed")
+
+
+def load_grasp(path: str | Path) -> Grasp:
+    """Read a grasp file (SPEC.md's format).
+
+    >>> import tempfile, os
+    >>> f = os.path.join(tempfile.mkdtemp(), "g.json")
+    >>> g = Grasp.planar([[0, 0]], [[0, 1]], external_wrench=[0, -1, 0])
+    >>> save_grasp(g, f); load_grasp(f).wrench_matrix.shape
+    (3, 1)
+    """
+    return grasp_from_dict(read_grasp_data(path))
+
+
+def save_grasp(grasp: Grasp, path: str | Path) -> None:
+    """Write ``grasp`` as JSON (or YAML for .yaml/.yml)."""
+    p = Path(path)
+    data = grasp_to_dict(grasp)
+    if p.suffix.lower() in (".yaml", ".yml"):
+        import yaml
+
+        p.write_text(yaml.safe_dump(data, sort_keys=False), encoding="utf-8")
+    else:
+        p.write_text(json.dumps(data, indent=2) + "\n", encoding="utf-8")
