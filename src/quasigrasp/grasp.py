@@ -31,7 +31,7 @@ from numpy.typing import NDArray
 from .tolerances import DEFAULT_TOLERANCES, Tolerances
 from .validation import GraspInputError, as_matrix, as_positive_number, as_vector
 
-__all__ = ["Gravity", "Grasp", "NormalizedGrasp", "null_space", "numerical_rank"]
+__all__ = ["Grasp", "Gravity", "NormalizedGrasp", "null_space", "numerical_rank"]
 
 FloatArray = NDArray[np.float64]
 
@@ -178,10 +178,14 @@ class NormalizedGrasp:
     row_scale: FloatArray  # the diagonal of D
 
     def twist_to_physical(self, twist: FloatArray) -> FloatArray:
-        return self.velocity_scale * self.row_scale * twist
+        """q_dot of the normalised problem (a vector, or twists as columns) in physical units."""
+        return self.velocity_scale * self.twist_direction_to_physical(twist)
 
     def twist_direction_to_physical(self, twist: FloatArray) -> FloatArray:
-        return self.row_scale * twist
+        """A twist direction (vector, or columns) mapped by D, without the velocity scale."""
+        scale = self.row_scale if np.ndim(twist) == 1 else self.row_scale[:, None]
+        out = scale * twist
+        return np.where(np.abs(out) < 1e-14 * max(1.0, float(np.abs(out).max(initial=0.0))), 0.0, out) + 0.0
 
     def intensity_to_physical(self, c: FloatArray) -> FloatArray:
         return self.force_scale * c

@@ -198,7 +198,8 @@ def read_grasp_data(path: str | Path) -> Any:
     try:
         return json.loads(text, parse_constant=_reject_constant)
     except json.JSONDecodeError as exc:
-        raise GraspInputError("file", f"{p}: malformed JSON at line {exc.lineno} column {exc.colno}: {exc.msg}") from None
+        where = f"line {exc.lineno} column {exc.colno}"
+        raise GraspInputError("file", f"{p}: malformed JSON at {where}: {exc.msg}") from None
 
 
 def _reject_constant(name: str) -> float:

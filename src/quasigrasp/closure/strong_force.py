@@ -206,7 +206,7 @@ def strong_force_closure(
     tol = grasp.tolerances
     ng = grasp.normalized()
     w = ng.wrench_matrix
-    n_q, n_c = w.shape
+    _, n_c = w.shape
     if normalization is not None and not isinstance(normalization, Normalization):
         if not isinstance(normalization, tuple | list) or len(normalization) != 2:
             raise GraspInputError("normalization", "expected a pair (A, h)")

@@ -35,7 +35,7 @@ def _to_highs(problem: LinearProgram, cost: np.ndarray) -> highspy.HighsLp:
     counts = mask.sum(axis=0)
     lp.a_matrix_.format_ = highspy.MatrixFormat.kColwise
     lp.a_matrix_.start_ = np.concatenate([[0], np.cumsum(counts)]).astype(np.int32)
-    rows, cols = np.nonzero(mask.T)  # column-major order
+    _, cols = np.nonzero(mask.T)  # column-major order
     lp.a_matrix_.index_ = cols.astype(np.int32)
     lp.a_matrix_.value_ = a.T[mask.T]
     return lp

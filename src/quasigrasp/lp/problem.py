@@ -37,7 +37,7 @@ __all__ = ["KKTResiduals", "LPSolution", "LPStatus", "LinearProgram"]
 FloatArray = NDArray[np.float64]
 
 
-class LPStatus(str, enum.Enum):
+class LPStatus(enum.StrEnum):
     """Outcome of an LP solve (answers, not errors)."""
 
     OPTIMAL = "optimal"

@@ -36,7 +36,7 @@ __all__ = ["MotionResult", "MotionStatus", "predict_motion", "velocity_formulati
 FloatArray = NDArray[np.float64]
 
 
-class MotionStatus(str, enum.Enum):
+class MotionStatus(enum.StrEnum):
     """Outcome of motion prediction (SPEC.md)."""
 
     FIRST_ORDER_STABLE = "first_order_stable"
@@ -116,8 +116,7 @@ class MotionResult:
 
 def velocity_formulation_lp(w: FloatArray, g: FloatArray, b: FloatArray) -> LinearProgram:
     """(13), (3'): ``min -g^T x  s.t.  W^T x >= b``, x free."""
-    n_q, n_c = w.shape
-    return LinearProgram(-g, w.T, b, np.full(n_c, np.inf))
+    return LinearProgram(-g, w.T, b, np.full(w.shape[1], np.inf))
 
 
 def _slack_tolerance(a: FloatArray, x: FloatArray, b: FloatArray, tol: float) -> FloatArray:
@@ -190,7 +189,7 @@ def predict_motion(grasp: Grasp, engine: str = "highs", tie_break: str = "auto")
     tol = grasp.tolerances
     ng = grasp.normalized()
     w, g, b = ng.wrench_matrix, ng.external_wrench, ng.hand_normal_velocity
-    n_q, n_c = w.shape
+    n_q = w.shape[0]
     a = w.T
     sol = solve(velocity_formulation_lp(w, g, b), engine)
 

@@ -1,0 +1,88 @@
+"""All the analyses of one grasp, as ``quasigrasp analyze`` reports them (SPEC.md).
+
+>>> import quasigrasp as qg
+>>> g = qg.Grasp.planar([[0, 0], [1, 0], [0, 0.5]], [[0, 1], [0, 1], [1, 0]],
+...                    external_wrench=[-0.5, -1, -0.5])
+>>> d = qg.analyze(g).to_dict()
+>>> d["closure"], d["motion"]["status"], d["form_closure"]["form_closure"]
+('force', 'first_order_stable', False)
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+from .closure import (
+    FormClosureResult,
+    Normalization,
+    StrongForceClosureResult,
+    closure_type,
+    form_closure,
+    strong_force_closure,
+)
+from .grasp import Grasp
+from .motion import MotionResult, predict_motion
+from .motion.forces import ForceAnalysis, force_indeterminacy
+from .motion.sensitivity import Sensitivity, motion_sensitivity
+
+__all__ = ["GraspAnalysis", "analyze"]
+
+
+@dataclass(frozen=True)
+class GraspAnalysis:
+    """Closure, motion, force indeterminacy and sensitivities of one grasp."""
+
+    grasp: Grasp
+    form: FormClosureResult
+    strong: StrongForceClosureResult
+    closure: str
+    motion: MotionResult
+    forces: ForceAnalysis
+    sensitivity: Sensitivity
+
+    def to_dict(self) -> dict[str, Any]:
+        """The ``analyze --json`` object (SPEC.md keys, and more)."""
+        g = self.grasp
+        ng = g.normalized()
+        return _json_safe({
+            "n_q": g.n_q,
+            "n_c": g.n_c,
+            "rank": self.form.rank,
+            "length_scale": ng.length_scale,
+            "form_closure": self.form.to_dict(),
+            "strong_force_closure": self.strong.to_dict(),
+            "closure": self.closure,
+            "motion": self.motion.to_dict(),
+            "forces": self.forces.to_dict(),
+            "sensitivity": self.sensitivity.to_dict(),
+        })
+
+
+def _json_safe(value: Any) -> Any:
+    """Non-finite floats become None (JSON has no inf/nan): an unbounded range reads null."""
+    if isinstance(value, dict):
+        return {k: _json_safe(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_json_safe(v) for v in value]
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return value
+
+
+def analyze(
+    grasp: Grasp,
+    engine: str = "highs",
+    normalization: tuple[Any, Any] | Normalization | None = None,
+    tie_break: str = "auto",
+) -> GraspAnalysis:
+    """Run every analysis on ``grasp``: form closure (25–28), strong force closure (37–39),
+    the velocity/force formulations (13, 3', 15, 5, 6) with Theorems 2–5, force
+    indeterminacy (Section IV-A) and sensitivities (14), (16)."""
+    form = form_closure(grasp, normalization, engine)
+    strong = strong_force_closure(grasp, normalization, engine, form=form)
+    motion = predict_motion(grasp, engine, tie_break)
+    forces = force_indeterminacy(grasp, motion, engine)
+    sens = motion_sensitivity(grasp, motion)
+    return GraspAnalysis(grasp, form, strong, closure_type(form, strong), motion, forces, sens)

@@ -1,0 +1,100 @@
+"""``quasigrasp analyze FILE``: a readable report, or SPEC.md's JSON object with --json."""
+
+from __future__ import annotations
+
+import json
+
+import click
+
+from ..analysis import GraspAnalysis
+from ..analysis import analyze as run_analysis
+from ..io import load_grasp
+from ..report import fmt, fmt_vec, table
+
+__all__ = ["analyze", "render_report"]
+
+
+def render_report(result: GraspAnalysis, name: str = "") -> str:
+    """The human-readable report of ``analyze``."""
+    g = result.grasp
+    fc, sfc, mo = result.form, result.strong, result.motion
+    out = [f"grasp {name}: {'planar' if g.n_q == 3 else 'spatial'}, n_q = {g.n_q}, n_c = {g.n_c}, "
+           f"rank W_n = {fc.rank}"]
+    out.append("")
+    out.append(f"closure: {result.closure.replace('_', ' ')}")
+    out.append("")
+    out.append(table(["form closure (eq 25-28)", ""], [
+        ["form closure", fc.form_closure],
+        ["measure d", fc.measure],
+        ["LP optimum", fc.lp_measure],
+        ["null intensities", fmt_vec(fc.null_intensities)],
+        ["unprevented twist", fmt_vec(fc.certificate)],
+        ["why", fc.reason],
+    ]))
+    out.append("")
+    out.append(table(["strong force closure (eq 37-39)", ""], [
+        ["strong force closure", sfc.strong_force_closure],
+        ["LP (37) objective", sfc.objective if sfc.lp_feasible else "infeasible in the box (28)"],
+        ["null intensities", fmt_vec(sfc.null_intensities)],
+        ["c_row = -W^+ g_ext", fmt_vec(sfc.row_intensities)],
+        ["squeezable contacts", str([i for i, s in enumerate(sfc.squeezable) if s])],
+        ["two-stage measure", sfc.measure],
+        ["why", sfc.reason],
+    ]))
+    out.append("")
+    rows = [["status", mo.status.value]]
+    if mo.object_velocity is not None:
+        rows.append(["object velocity q_dot", fmt_vec(mo.object_velocity)])
+        rows.append(["tie-break", mo.tie_break])
+        rows.append(["power -g^T q_dot", mo.power])
+        rows.append(["hand power (J theta_dot)^T c", mo.hand_power])
+        rows.append(["active contacts", str(list(mo.active_contacts))])
+        if mo.free_directions is not None:
+            rows.append(["free directions (eq 43)", "; ".join(fmt_vec(c) for c in mo.free_directions.T)])
+        rows.append(["Corollary 5.2 (g_ext _|_ N(W_ac^T))", mo.corollary_5_2])
+        rows.append(["active contacts independent (Cor 5.3)", mo.active_independent])
+    if mo.unstable_twist is not None:
+        rows.append(["falling twist", fmt_vec(mo.unstable_twist)])
+    if mo.crushing_intensities is not None:
+        rows.append(["crushing intensities", fmt_vec(mo.crushing_intensities)])
+    if mo.message:
+        rows.append(["note", mo.message])
+    out.append(table(["motion (eq 13, 3', 15)", ""], rows))
+    if mo.contact_modes is not None and mo.contact_forces is not None:
+        out.append("")
+        fa = result.forces
+        crow = []
+        for i in range(g.n_c):
+            rng = "-" if fa.unique or fa.lower is None else f"[{fmt(fa.lower[i])}, {fmt(fa.upper[i])}]"
+            crow.append([i, mo.contact_modes[i], mo.contact_forces[i], rng])
+        out.append(table(["contact", "mode", "force c_n", "range (if indeterminate)"], crow))
+        out.append(f"forces: {fa.message}")
+    sens = result.sensitivity
+    if sens.valid:
+        out.append(f"sensitivity: {sens.message}")
+    return "\n".join(out)
+
+
+@click.command("analyze")
+@click.argument("file", type=click.Path(dir_okay=False, path_type=str))
+@click.option("--json", "as_json", is_flag=True, help="Print SPEC.md's JSON object.")
+@click.option("--engine", type=click.Choice(["highs", "fast"]), default="highs", show_default=True,
+              help="LP engine.")
+@click.option("--tie-break", type=click.Choice(["auto", "kinetic_energy", "norm", "lp"]), default="auto",
+              show_default=True, help="Which q_dot to report when it is not unique.")
+def analyze(file: str, as_json: bool, engine: str, tie_break: str) -> None:
+    """Closure, motion, contact modes and forces of the grasp in FILE (JSON or YAML)."""
+    grasp = load_grasp(file)
+    result = run_analysis(grasp, engine=engine, tie_break=tie_break)
+    if as_json:
+        click.echo(json.dumps(result.to_dict(), indent=2, allow_nan=False, default=_json_default))
+    else:
+        click.echo(render_report(result, file))
+
+
+def _json_default(value: object) -> object:
+    import numpy as np
+
+    if isinstance(value, np.generic):
+        return value.item()
+    raise TypeError(f"not JSON serialisable: {type(value).__name__}")
