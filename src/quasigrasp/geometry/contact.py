@@ -66,6 +66,16 @@ class Contact:
     other_feature: int | None = None
     tolerance: float = DEFAULT_CONTACT_TOLERANCE
 
+    def __post_init__(self) -> None:
+        # float copies, read-only, with -0.0 shown as 0.0
+        for name in ("point", "normal", "normal_cone"):
+            value = getattr(self, name)
+            if value is not None:
+                arr = np.array(value, dtype=float) + 0.0
+                arr.setflags(write=False)
+                object.__setattr__(self, name, arr)
+        object.__setattr__(self, "gap", float(self.gap))
+
     @property
     def penetrating(self) -> bool:
         """True when the bodies interpenetrate by more than the tolerance (``gap < -tol``)."""

@@ -180,7 +180,7 @@ class ConvexPolygon:
             raise GraspInputError("vertices", f"vertices {i} and {(i + 1) % n} coincide")
         area2 = float(np.sum(_cross(v, np.roll(v, -1, axis=0))))
         if area2 < 0.0:
-            v = v[::-1].copy()
+            v = np.roll(v[::-1], 1, axis=0)  # keep vertex 0 first
             edges = np.roll(v, -1, axis=0) - v
         turns = _cross(np.roll(edges, 1, axis=0), edges)  # turn at vertex i
         eps = _CONVEXITY_RTOL * scale * scale
@@ -346,7 +346,9 @@ def _check_tol(tol: Any) -> float:
     return as_positive_number(tol, "tol")
 
 
-def _closest_on_boundary(poly: ConvexPolygon, p: FloatArray) -> tuple[float, int, float, FloatArray]:
+def _closest_on_boundary(
+    poly: ConvexPolygon, p: FloatArray
+) -> tuple[float, int, float, FloatArray]:
     """(signed distance, nearest edge, its clamped parameter t, closest boundary point)."""
     v = poly.vertices
     d = np.roll(v, -1, axis=0) - v
@@ -383,11 +385,11 @@ def contact_with_point(
 
     >>> sq = ConvexPolygon([[0, 0], [1, 0], [1, 1], [0, 1]])
     >>> contact_with_point(sq, (0, 0, 0), [1.0, 0.5]).normal
-    array([-1., -0.])
+    array([-1.,  0.])
     >>> c = contact_with_point(sq, (0, 0, 0), [1.0, 1.0])
     >>> c.kind, c.ambiguous, c.normal, c.normal_cone
-    ('vertex', True, None, array([[-1., -0.],
-           [-0., -1.]]))
+    ('vertex', True, None, array([[-1.,  0.],
+           [ 0., -1.]]))
     """
     tol = _check_tol(tol)
     world = polygon.transformed(pose)
@@ -420,8 +422,8 @@ def contact_with_disk(
 
     >>> sq = ConvexPolygon([[0, 0], [1, 0], [1, 1], [0, 1]])
     >>> c = contact_with_disk(sq, (0, 0, 0), [1.3, 1.4], 0.5)
-    >>> c.kind, c.feature, c.normal, round(c.gap, 12)
-    ('vertex', 2, array([-0.6, -0.8]), 0.0)
+    >>> c.kind, c.feature, c.normal, abs(c.gap) < 1e-12
+    ('vertex', 2, array([-0.6, -0.8]), True)
     """
     tol = _check_tol(tol)
     r = as_positive_number(radius, "radius")
@@ -461,7 +463,9 @@ def _intersect_cones(c1: FloatArray, c2: FloatArray) -> FloatArray:
     else:
         return np.zeros((0, 2))
     hi = max(hi, lo)
-    return np.array([[math.cos(a0 + lo), math.sin(a0 + lo)], [math.cos(a0 + hi), math.sin(a0 + hi)]])
+    return np.array(
+        [[math.cos(a0 + lo), math.sin(a0 + lo)], [math.cos(a0 + hi), math.sin(a0 + hi)]]
+    )
 
 
 def polygon_polygon_contacts(
@@ -515,22 +519,18 @@ def polygon_polygon_contacts(
             lo, hi = max(0.0, min(ts, te)), min(length, max(ts, te))
             if hi - lo <= tol:
                 continue
-            # ends of the overlap, ordered along a's edge
-            for t_end, c_end in ((hi, ce if te >= ts else cs), (lo, cs if te >= ts else ce)):
-                at_a_vertex = t_end <= tol or t_end >= length - tol
-                gap = c_end
-                if at_a_vertex:
-                    k = i if t_end <= tol else (i + 1) % n_a
-                    gap = float(np.dot(nb[j], va[k] - sb))
-                contacts.append(Contact(s + t_end * u, -na[i], "edge", i, gap, other_kind="edge",
-                                        other_feature=j, tolerance=tol))
+            # the two ends of the overlap; the gap there interpolates C(e_a, .) along b's edge
+            for t_end in (hi, lo):
+                gap = cs + (ce - cs) * (t_end - ts) / (te - ts)
+                contacts.append(Contact(s + t_end * u, -na[i], "edge", i, float(gap),
+                                        other_kind="edge", other_feature=j, tolerance=tol))
+            ub = (eb - sb) / float(np.linalg.norm(eb - sb))
+            length_b = float(np.linalg.norm(eb - sb))
             for k in (i, (i + 1) % n_a):
-                tk = float(np.dot(va[k] - sb, eb - sb) / np.dot(eb - sb, eb - sb))
-                if -tol <= tk * np.linalg.norm(eb - sb) <= np.linalg.norm(eb - sb) + tol:
+                if -tol <= float(np.dot(va[k] - sb, ub)) <= length_b + tol:
                     used_a.add(k)
             for k in (j, (j + 1) % n_b):
-                tk = float(np.dot(vb[k] - s, u))
-                if -tol <= tk <= length + tol:
+                if -tol <= float(np.dot(vb[k] - s, u)) <= length + tol:
                     used_b.add(k)
 
     # vertex-vertex
@@ -618,7 +618,7 @@ def random_convex_polygon(
     >>> p.n_vertices, bool(np.all(np.linalg.norm(p.vertices, axis=1) <= 2.0))
     (6, True)
     """
-    from scipy.spatial import ConvexHull
+    from scipy.spatial import ConvexHull, QhullError
 
     if not isinstance(n_vertices, int | np.integer) or n_vertices < 3:
         raise GraspInputError("n_vertices", f"must be an integer >= 3, got {n_vertices!r}")
@@ -632,7 +632,7 @@ def random_convex_polygon(
         pts = np.column_stack([radii * np.cos(angles), radii * np.sin(angles)])
         try:
             hull = ConvexHull(pts)
-        except Exception:  # noqa: BLE001 - qhull rejects degenerate draws; draw again
+        except QhullError:  # a degenerate draw: draw again
             continue
         candidate = pts[hull.vertices]
         try:

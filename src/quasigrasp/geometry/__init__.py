@@ -1,0 +1,40 @@
+"""Geometry of objects and contacts: convex polygons (with the C-functions of Fig. 1),
+convex polyhedra and triangle meshes, each giving contact points and inward normals.
+
+Every contact normal points INTO the object (the direction of the contact force on it),
+the convention of :class:`quasigrasp.Grasp`. ``trimesh`` is imported only by the mesh
+functions, so this package imports without it.
+"""
+
+from .contact import DEFAULT_CONTACT_TOLERANCE, Contact
+from .polygon import (
+    ConvexPolygon,
+    Edge,
+    EdgeVertexCFunctions,
+    as_pose,
+    c_function_edge_vertex,
+    contact_with_disk,
+    contact_with_point,
+    edge_vertex_c_functions,
+    polygon_polygon_contacts,
+    random_convex_polygon,
+    rotation_2d,
+    transform_points,
+)
+
+__all__ = [
+    "DEFAULT_CONTACT_TOLERANCE",
+    "Contact",
+    "ConvexPolygon",
+    "Edge",
+    "EdgeVertexCFunctions",
+    "as_pose",
+    "c_function_edge_vertex",
+    "contact_with_disk",
+    "contact_with_point",
+    "edge_vertex_c_functions",
+    "polygon_polygon_contacts",
+    "random_convex_polygon",
+    "rotation_2d",
+    "transform_points",
+]
