@@ -52,14 +52,14 @@ except ImportError:  # pragma: no cover
 
 __all__ = [
     "HAVE_NUMBA",
-    "OPTIMAL",
     "INFEASIBLE",
-    "UNBOUNDED",
     "ITERATION_LIMIT",
+    "OPTIMAL",
     "SINGULAR",
     "STATUS_NAMES",
-    "solve_one",
+    "UNBOUNDED",
     "solve_batch",
+    "solve_one",
 ]
 
 OPTIMAL = 0
@@ -219,7 +219,7 @@ def _core(
     since_refactor = 0
     degenerate = 0
     it = 0
-    while it < max_iter:
+    while True:
         # ---- phase and basic costs
         phase1 = False
         for r in range(m):
@@ -289,6 +289,8 @@ def _core(
             if phase1:
                 return INFEASIBLE, it
             break
+        if it >= max_iter:
+            return ITERATION_LIMIT, it
         it += 1
         # ---- alpha = B^{-1} M_q ; basic values change at rate -qdir * alpha per unit step
         if q < n:
@@ -448,21 +450,15 @@ def _core(
             _basic_values(A, head, state, val, binv, rhs)
             since_refactor = 0
             fresh = True
-    if it >= max_iter:
-        return ITERATION_LIMIT, it
     # ---- optimal: extract x, y, z with exact complementarity and clean signs
     for j in range(n):
         x_out[j] = val[j]
     for i in range(m):
         yi = y[i]
         st = state[n + i]
-        if st == _BASIC or st == _FREE:
+        wrong = (st == _AT_LOWER and yi < 0.0) or (st == _AT_UPPER and yi > 0.0)
+        if st == _BASIC or st == _FREE or (wrong and lo[n + i] < up[n + i]):  # noqa: SIM109
             yi = 0.0
-        elif lo[n + i] < up[n + i]:
-            if st == _AT_LOWER and yi < 0.0:
-                yi = 0.0
-            elif st == _AT_UPPER and yi > 0.0:
-                yi = 0.0
         y_out[i] = yi
     for j in range(n):
         st = state[j]
@@ -472,13 +468,9 @@ def _core(
         d = c[j]
         for i in range(m):
             d -= A[i, j] * y_out[i]
-        if st == _FREE:
+        wrong = (st == _AT_LOWER and d < 0.0) or (st == _AT_UPPER and d > 0.0)
+        if st == _FREE or (wrong and lo[j] < up[j]):
             d = 0.0
-        elif lo[j] < up[j]:
-            if st == _AT_LOWER and d < 0.0:
-                d = 0.0
-            elif st == _AT_UPPER and d > 0.0:
-                d = 0.0
         z_out[j] = d
     return OPTIMAL, it
 

@@ -72,7 +72,9 @@ def _max_iter(m: int, n: int) -> int:
 
 
 def _c64(a: ArrayLike) -> FloatArray:
-    return np.ascontiguousarray(a, dtype=np.float64)
+    """C-contiguous, writeable float64 (read-only arrays would compile a second kernel)."""
+    arr = np.ascontiguousarray(a, dtype=np.float64)
+    return arr if arr.flags.writeable else arr.copy()
 
 
 def _run_one(problem: LinearProgram, bland_after: int) -> tuple[int, int, FloatArray,
@@ -111,7 +113,6 @@ def solve_fast(problem: LinearProgram, *, bland_after: int = DEFAULT_BLAND_AFTER
     """
     if not HAVE_NUMBA:
         return _fallback(problem, "numba is not installed")
-    m, n = problem.A.shape
     status, it, x, y, z, _ = _run_one(problem, bland_after)
     if status == OPTIMAL:
         return LPSolution(LPStatus.OPTIMAL, x, y, z, float(problem.c @ x), engine="fast",
