@@ -1,0 +1,58 @@
+"""``quasigrasp batch FILE``: analyse every grasp of a JSON-lines file (or a JSON list)."""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+import click
+
+from ..batch import analyze_records, read_json_lines
+from ..validation import GraspInputError
+
+__all__ = ["batch"]
+
+
+@click.command("batch")
+@click.argument("file", type=click.Path(dir_okay=False, path_type=str, allow_dash=True))
+@click.option("--engine", type=click.Choice(["highs", "fast"]), default="highs", show_default=True)
+@click.option("--only", "sections", multiple=True,
+              type=click.Choice(["form_closure", "strong_force_closure", "closure", "motion", "forces", "sensitivity"]),
+              help="Keep only these sections of each result (repeatable).")
+def batch(file: str, engine: str, sections: tuple[str, ...]) -> int:
+    """Analyse each grasp in FILE (one JSON object per line, or one JSON list; '-' reads
+    stdin) and print one JSON result per line. A bad record gives {"ok": false, "error": ...}
+    and does not stop the others; the exit status is 2 if any record was bad."""
+    if file == "-":
+        stream = sys.stdin
+    else:
+        path = Path(file)
+        if not path.is_file():
+            raise GraspInputError("file", f"{file}: no such file")
+        stream = path.open(encoding="utf-8")
+    with stream:
+        first = stream.read(1)
+        while first and first.isspace():
+            first = stream.read(1)
+        if first == "[":
+            try:
+                records = json.loads(first + stream.read())
+            except json.JSONDecodeError as exc:
+                raise GraspInputError("file", f"{file}: malformed JSON list at line {exc.lineno}: {exc.msg}") from None
+            if not isinstance(records, list):
+                raise GraspInputError("file", "expected a JSON list of grasps")
+            items = records
+        else:
+            import io
+
+            rest = io.StringIO(first + stream.read())
+            items = [rec for _, rec in read_json_lines(rest)]
+    bad = 0
+    for result in analyze_records(items, engine=engine, sections=sections):
+        bad += not result["ok"]
+        click.echo(json.dumps(result, allow_nan=False))
+    if bad:
+        click.echo(f"quasigrasp: {bad} of {len(items)} records had errors", err=True)
+        return 2
+    return 0
