@@ -3,20 +3,60 @@
 The paper resolves a nonunique optimal q_dot by "an auxiliary ad hoc condition such as
 minimizing the object's kinetic energy" (Section IV-B). The optimal face of the velocity
 formulation is ``{x : A_eq x = b_eq, A_in x >= b_in}``; its point of least ``||R x||`` is a
-least-distance program, solved exactly with scipy's NNLS (Lawson & Hanson, ch. 23).
+least-distance program, solved exactly through NNLS (Lawson & Hanson, *Solving Least
+Squares Problems*, ch. 23).
+
+NNLS is written here (:func:`nnls`, Lawson & Hanson's active-set algorithm, ch. 23) rather
+than taken from scipy because ``import scipy.optimize`` alone costs about 0.56 s on this
+machine, more than the whole 0.5 s budget of ``quasigrasp analyze``; the tests compare it
+with ``scipy.optimize.nnls``.
 """
 
 from __future__ import annotations
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.optimize import nnls
 
 from ..grasp import null_space
 
-__all__ = ["least_distance_point", "least_norm_on_face"]
+__all__ = ["least_distance_point", "least_norm_on_face", "nnls"]
 
 FloatArray = NDArray[np.float64]
+
+
+def nnls(a: FloatArray, b: FloatArray, max_iter: int | None = None) -> tuple[FloatArray, float]:
+    """``argmin ||a x - b||  s.t.  x >= 0`` (Lawson & Hanson's NNLS); returns (x, residual norm).
+
+    >>> x, r = nnls(np.array([[1.0, 0.0], [0.0, 1.0]]), np.array([1.0, -1.0]))
+    >>> x.tolist(), round(r, 12)
+    ([1.0, 0.0], 1.0)
+    """
+    m, n = a.shape
+    x = np.zeros(n)
+    passive = np.zeros(n, dtype=bool)
+    limit = 3 * n + 10 if max_iter is None else max_iter
+    tol = 10.0 * np.finfo(float).eps * np.linalg.norm(a, 1) * max(m, n)
+    w = a.T @ (b - a @ x)
+    it = 0
+    while (~passive).any() and np.max(np.where(passive, -np.inf, w)) > tol and it < limit:
+        it += 1
+        j = int(np.argmax(np.where(passive, -np.inf, w)))
+        passive[j] = True
+        while True:
+            z = np.zeros(n)
+            z[passive] = np.linalg.lstsq(a[:, passive], b, rcond=None)[0]
+            if np.all(z[passive] > tol):
+                x = z
+                break
+            mask = passive & (z <= tol)
+            alpha = np.min(x[mask] / (x[mask] - z[mask]))
+            x = x + alpha * (z - x)
+            passive &= ~(np.abs(x) <= tol)
+            x[~passive] = 0.0
+            if not passive.any():
+                break
+        w = a.T @ (b - a @ x)
+    return x, float(np.linalg.norm(a @ x - b))
 
 
 def least_distance_point(e: FloatArray, f: FloatArray) -> FloatArray | None:
@@ -32,7 +72,7 @@ def least_distance_point(e: FloatArray, f: FloatArray) -> FloatArray | None:
     mat = np.vstack([e.T, (f / scale)[None, :]])
     rhs = np.zeros(k + 1)
     rhs[-1] = 1.0
-    u, _ = nnls(mat, rhs, maxiter=50 * (k + m + 1))
+    u, _ = nnls(mat, rhs, 50 * (k + m + 1))
     r = mat @ u - rhs
     if abs(r[-1]) < 1e-12:
         return None
