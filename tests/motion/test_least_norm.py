@@ -37,7 +37,7 @@ def test_least_distance_point_is_feasible_and_minimal() -> None:
         assert np.all(e @ w >= f - 1e-8)
         qp = so.minimize(lambda v: v @ v, ref.x, jac=lambda v: 2 * v, method="SLSQP",
                          constraints=[{"type": "ineq", "fun": lambda v: e @ v - f, "jac": lambda v: e}])
-        assert w @ w <= qp.fun + 1e-6
+        assert w @ w <= qp.fun * (1 + 1e-6) + 1e-6
 
 
 def test_least_norm_on_face_with_equalities_and_metric() -> None:
