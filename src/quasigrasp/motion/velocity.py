@@ -269,7 +269,7 @@ def predict_motion(grasp: Grasp, engine: str = "highs", tie_break: str = "auto")
     hand_power = float(b_phys @ forces)
     scale_p = 1.0 + float(np.abs(g_phys) @ np.abs(q_dot) + np.abs(b_phys) @ np.abs(forces))
     free_phys = None
-    if free.shape[1]:
+    if free.shape[1] and not unique:
         free_phys = ng.twist_direction_to_physical(free)
         free_phys = free_phys / np.linalg.norm(free_phys, axis=0)
     return MotionResult(
