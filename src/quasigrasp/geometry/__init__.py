@@ -7,6 +7,7 @@ functions, so this package imports without it.
 """
 
 from .contact import DEFAULT_CONTACT_TOLERANCE, Contact
+from .mesh import box_mesh, load_mesh, mesh_contact
 from .polygon import (
     ConvexPolygon,
     Edge,
@@ -21,19 +22,27 @@ from .polygon import (
     rotation_2d,
     transform_points,
 )
+from .polyhedron import ConvexPolyhedron, as_pose_matrix, nearest_surface_contact, pose_matrix
 
 __all__ = [
     "DEFAULT_CONTACT_TOLERANCE",
     "Contact",
     "ConvexPolygon",
+    "ConvexPolyhedron",
     "Edge",
     "EdgeVertexCFunctions",
     "as_pose",
+    "as_pose_matrix",
+    "box_mesh",
     "c_function_edge_vertex",
     "contact_with_disk",
     "contact_with_point",
     "edge_vertex_c_functions",
+    "load_mesh",
+    "mesh_contact",
+    "nearest_surface_contact",
     "polygon_polygon_contacts",
+    "pose_matrix",
     "random_convex_polygon",
     "rotation_2d",
     "transform_points",
