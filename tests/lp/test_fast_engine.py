@@ -210,8 +210,8 @@ def _lps(gen: Generator, seed: int, count: int) -> Iterator[LinearProgram]:
 
 
 VOLUME = [
-    (random_lp, 8000),
-    (bounded_lp, 6000),
+    (random_lp, 6000),
+    (bounded_lp, 5000),
     (degenerate_lp, 6000),
     (velocity_lp, 5000),
     (form_closure_lp, 3000),

@@ -81,7 +81,7 @@ TOL_DUAL = 1e-9  # reduced costs (relative to 1 + max|c| in phase 2) that count 
 TOL_PIVOT = 1e-9  # smallest usable |alpha_i| in a ratio test
 TOL_SINGULAR = 1e-11  # smallest pivot accepted when (re)factorising the basis
 TOL_DEGENERATE = 1e-12  # a step below this is a degenerate pivot
-REFACTOR_EVERY = 40
+REFACTOR_EVERY = 50
 
 # nonbasic states
 _AT_LOWER = 0
@@ -161,12 +161,48 @@ def _basic_values(
 
 
 @njit(cache=True)
+def _accurate(
+    at: np.ndarray, head: np.ndarray, val: np.ndarray, cb: np.ndarray, y: np.ndarray,
+) -> bool:
+    """Whether the current values and ``y`` satisfy ``[A -I] (x, s) = 0`` and
+    ``B^T y = c_B`` to ~1e-12 (relative): then the optimality (or infeasibility) certificate
+    is exact enough without refactorising the updated ``B^{-1}``."""
+    n, m = at.shape
+    scale = 1.0
+    for j in range(n + m):
+        v = abs(val[j])
+        if v > scale:
+            scale = v
+    for i in range(m):
+        s = -val[n + i]
+        for j in range(n):
+            s += at[j, i] * val[j]
+        if abs(s) > 1e-12 * scale:
+            return False
+    ymax = 1.0
+    for i in range(m):
+        if abs(y[i]) > ymax:
+            ymax = abs(y[i])
+    for r in range(m):
+        j = head[r]
+        if j < n:
+            d = cb[r]
+            for i in range(m):
+                d -= at[j, i] * y[i]
+        else:
+            d = cb[r] + y[j - n]
+        if abs(d) > 1e-12 * ymax:
+            return False
+    return True
+
+
+@njit(cache=True)
 def _core(
     c: np.ndarray, A: np.ndarray, rl: np.ndarray, ru: np.ndarray, cl: np.ndarray,
     cu: np.ndarray, x_out: np.ndarray, y_out: np.ndarray, z_out: np.ndarray,
     head: np.ndarray, state: np.ndarray, lo: np.ndarray, up: np.ndarray, val: np.ndarray,
     cost: np.ndarray, binv: np.ndarray, work: np.ndarray, cb: np.ndarray, y: np.ndarray,
-    alpha: np.ndarray, rhs: np.ndarray, max_iter: int, bland_after: int,
+    alpha: np.ndarray, rhs: np.ndarray, at: np.ndarray, max_iter: int, bland_after: int,
 ) -> tuple[int, int]:
     """Solve one LP with preallocated workspace; returns ``(status, iterations)``.
 
@@ -190,6 +226,8 @@ def _core(
             return INFEASIBLE, 0
     cmax = 0.0
     for j in range(n):
+        for i in range(m):
+            at[j, i] = A[i, j]  # A^T: contiguous columns for pricing and alpha
         lo[j] = cl[j]
         up[j] = cu[j]
         cost[j] = c[j]
@@ -239,10 +277,12 @@ def _core(
         tol_d = TOL_DUAL if phase1 else tol_d2
         # ---- y = B^{-T} c_B
         for i in range(m):
-            s = 0.0
-            for r in range(m):
-                s += binv[r, i] * cb[r]
-            y[i] = s
+            y[i] = 0.0
+        for r in range(m):
+            f = cb[r]
+            if f != 0.0:
+                for i in range(m):
+                    y[i] += f * binv[r, i]
         # ---- pricing
         bland = degenerate >= bland_after
         q = -1
@@ -255,7 +295,7 @@ def _core(
             if j < n:
                 d = 0.0 if phase1 else cost[j]
                 for i in range(m):
-                    d -= A[i, j] * y[i]
+                    d -= at[j, i] * y[i]
             else:
                 d = y[j - n]
             if st == _AT_LOWER:
@@ -279,6 +319,8 @@ def _core(
                 q = j
                 qdir = dr
         if q < 0:
+            if not fresh and _accurate(at, head, val, cb, y):
+                fresh = True  # the updated inverse is still accurate: no refactorisation
             if not fresh:
                 if not _refactor(A, head, binv, work):
                     return SINGULAR, it
@@ -297,7 +339,7 @@ def _core(
             for r in range(m):
                 s = 0.0
                 for i in range(m):
-                    s += binv[r, i] * A[i, q]
+                    s += binv[r, i] * at[q, i]
                 alpha[r] = s
         else:
             for r in range(m):
@@ -498,8 +540,9 @@ def solve_one(
     y = np.empty(m)
     alpha = np.empty(m)
     rhs = np.empty(m)
+    at = np.empty((n, m))
     status, it = _core(c, A, rl, ru, cl, cu, x, yo, z, head, state, lo, up, val, cost, binv,
-                       work, cb, y, alpha, rhs, max_iter, bland_after)
+                       work, cb, y, alpha, rhs, at, max_iter, bland_after)
     return status, it, x, yo, z, head
 
 
@@ -524,9 +567,11 @@ def solve_batch(
     y = np.empty(m)
     alpha = np.empty(m)
     rhs = np.empty(m)
+    at = np.empty((n, m))
     for b in range(nb):
         st, it = _core(c[b], A[b], rl[b], ru[b], cl[b], cu[b], x[b], yo[b], z[b], head, state,
-                       lo, up, val, cost, binv, work, cb, y, alpha, rhs, max_iter, bland_after)
+                       lo, up, val, cost, binv, work, cb, y, alpha, rhs, at, max_iter,
+                       bland_after)
         status[b] = st
         iters[b] = it
         if st == OPTIMAL:
