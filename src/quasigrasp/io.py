@@ -44,9 +44,9 @@ from .validation import GraspInputError, as_matrix, as_vector, check_keys
 __all__ = ["grasp_from_dict", "grasp_to_dict", "load_grasp", "read_grasp_data", "save_grasp"]
 
 _CONTACT_FORM = {"dimension", "contacts", "external_wrench", "gravity", "reference_point",
-                 "joint_velocity", "name", "description"}
+                 "joint_velocity", "hand", "name", "description"}
 _MATRIX_FORM = {"wrench_matrix", "external_wrench", "hand_normal_velocity", "name", "description"}
-_CONTACT_KEYS = {"point", "normal", "hand_velocity", "jacobian"}
+_CONTACT_KEYS = {"point", "normal", "hand_velocity", "jacobian", "finger", "link"}
 _GRAVITY_KEYS = {"mass", "center_of_mass", "acceleration", "inertia"}
 
 
@@ -119,7 +119,23 @@ def grasp_from_dict(data: Any) -> Grasp:
     if "reference_point" in data:
         kwargs["reference_point"] = as_vector(data["reference_point"], "reference_point", dim)
     pts, nrm = np.array(points), np.array(normals)
-    if all(has_jac):
+    if "hand" in data:
+        if dim != 2:
+            raise GraspInputError("hand", "the hand model is planar (dimension 2)")
+        if any(has_jac) or "joint_velocity" in data or any(np.any(h) for h in hand_v):
+            raise GraspInputError("hand", "give a hand, or per-contact jacobians/hand velocities, not both")
+        from .hand_file import hand_from_dict
+
+        hand = hand_from_dict(data["hand"], contacts)
+        unit = nrm / np.linalg.norm(nrm, axis=1)[:, None]
+        kwargs["normal_jacobian"] = hand.normal_jacobian(pts, unit)
+        kwargs["joint_velocity"] = hand.joint_velocities
+        kwargs["hand_normal_velocity"] = hand.hand_normal_velocity(pts, unit)
+        kwargs["hand"] = hand
+    elif any("finger" in c or "link" in c for c in contacts):
+        i = next(i for i, c in enumerate(contacts) if "finger" in c or "link" in c)
+        raise GraspInputError(f"contacts[{i}].finger", "needs a top-level hand section")
+    elif all(has_jac):
         if "joint_velocity" not in data:
             raise GraspInputError("joint_velocity", "is required when contacts carry a jacobian")
         theta_dot = as_vector(data["joint_velocity"], "joint_velocity")
@@ -154,9 +170,15 @@ def grasp_to_dict(grasp: Grasp) -> dict[str, Any]:
         if grasp.hand_velocity is not None:
             c["hand_velocity"] = grasp.hand_velocity[i].tolist()
         out["contacts"].append(c)
-    if grasp.normal_jacobian is not None and grasp.joint_velocity is not None:
-        # the per-contact Jacobians are not kept; write the equivalent normal rows as
-        # Jacobians n_i n_i^T-free form: J_i = n_i (row of J_n), so n_i^T J_i = J_n[i]
+    hand = grasp.hand
+    if hand is not None and hasattr(hand, "contact_links") and len(hand.contact_links) == grasp.n_c:
+        for c, (finger, link) in zip(out["contacts"], hand.contact_links, strict=True):
+            c["finger"] = "palm" if finger is None else finger
+            if link is not None:
+                c["link"] = link
+        out["hand"] = hand.source
+    elif grasp.normal_jacobian is not None and grasp.joint_velocity is not None:
+        # the per-contact Jacobians are not kept: J_i = n_i J_n[i] gives n_i^T J_i = J_n[i]
         for i, c in enumerate(out["contacts"]):
             c["jacobian"] = np.outer(grasp.normals[i], grasp.normal_jacobian[i]).tolist()
         out["joint_velocity"] = grasp.joint_velocity.tolist()
