@@ -34,7 +34,7 @@ from quasigrasp.lp.highs import solve_highs
 
 pytestmark = pytest.mark.skipif(not HAVE_NUMBA, reason="numba is not installed")
 
-KKT_TOL = 1e-8
+KKT_TOL = 1e-10  # relative to the size of the solution, see _scale
 Generator = Callable[[np.random.Generator], LinearProgram]
 
 
@@ -47,6 +47,14 @@ def _finite_or_none(v: float) -> float | None:
     return float(v) if np.isfinite(v) else None
 
 
+def _scale(s: LPSolution) -> float:
+    """max(1, |x|, |y|, |z|): KKT residuals of a solution of size S are ~S * eps * cond.
+    Well-scaled LPs have S ~ 1; a few random LPs have near-singular optimal bases
+    (|x| ~ 1e4, |y| ~ 1e3), where HiGHS's residuals are ~1e-9 too."""
+    return max(1.0, *(float(np.max(np.abs(v), initial=0.0))
+                      for v in (s.x, s.row_dual, s.col_dual)))
+
+
 def check_against_highs(p: LinearProgram, fast: LPSolution | None = None) -> LPSolution:
     """Assert the fast answer agrees with HiGHS on ``p``; returns the fast answer."""
     f = solve_fast(p) if fast is None else fast
@@ -55,7 +63,7 @@ def check_against_highs(p: LinearProgram, fast: LPSolution | None = None) -> LPS
     assert f.message == "", f.message  # no fallback on these well-scaled LPs
     if h.status is LPStatus.ERROR:  # HiGHS itself gave up (rare, "Unknown"): settle by KKT
         if f.optimal:
-            assert f.kkt_residuals(p).worst() < KKT_TOL
+            assert f.kkt_residuals(p).worst() < KKT_TOL * _scale(f)
         return f
     assert f.status is h.status, (f.status, h.status, p)
     if f.optimal:
@@ -63,7 +71,7 @@ def check_against_highs(p: LinearProgram, fast: LPSolution | None = None) -> LPS
         assert abs(f.objective - h.objective) <= tol, (f.objective, h.objective)
         assert abs(f.objective - float(p.c @ f.x)) <= 1e-12 * max(1.0, abs(f.objective))
         res = f.kkt_residuals(p)
-        assert res.worst() < KKT_TOL, res
+        assert res.worst() < KKT_TOL * _scale(f), res
     elif f.status is LPStatus.UNBOUNDED:
         assert f.objective == -np.inf
     return f
