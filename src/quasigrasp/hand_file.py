@@ -85,8 +85,7 @@ def hand_from_dict(data: Any, contacts: list[Any]) -> GraspHand:
         try:
             palm = Palm.from_segment(p["start"], p["end"], p.get("thickness", 0.01), p.get("twist", (0.0, 0.0, 0.0)))
         except GraspInputError as exc:
-            raise GraspInputError(f"hand.{exc.field}" if not exc.field.startswith("palm") else f"hand.{exc.field}",
-                                  exc.problem) from None
+            raise GraspInputError(f"hand.{exc.field}", exc.problem) from None
     model = PlanarHand(palm, fingers)
     theta = as_vector(data["joint_angles"], "hand.joint_angles", length=model.n_theta)
     theta_dot = as_vector(data["joint_velocities"], "hand.joint_velocities", length=model.n_theta)
@@ -103,7 +102,8 @@ def hand_from_dict(data: Any, contacts: list[Any]) -> GraspHand:
             links.append((None, None))
             continue
         if isinstance(finger, bool) or not isinstance(finger, int) or not 0 <= finger < len(fingers):
-            raise GraspInputError(f"contacts[{i}].finger", f"expected \"palm\" or 0..{len(fingers) - 1}, got {finger!r}")
+            expected = f"expected \"palm\" or 0..{len(fingers) - 1}, got {finger!r}"
+            raise GraspInputError(f"contacts[{i}].finger", expected)
         link = c.get("link", fingers[finger].n_joints - 1)
         if isinstance(link, bool) or not isinstance(link, int) or not 0 <= link < fingers[finger].n_joints:
             raise GraspInputError(f"contacts[{i}].link", f"expected 0..{fingers[finger].n_joints - 1}, got {link!r}")

@@ -35,8 +35,8 @@ def test_least_distance_point_is_feasible_and_minimal() -> None:
             assert ref.status == 2  # infeasible
             continue
         assert np.all(e @ w >= f - 1e-8)
-        qp = so.minimize(lambda v: v @ v, ref.x, jac=lambda v: 2 * v, method="SLSQP",
-                         constraints=[{"type": "ineq", "fun": lambda v: e @ v - f, "jac": lambda v: e}])
+        cons = [{"type": "ineq", "fun": lambda v, e=e, f=f: e @ v - f, "jac": lambda v, e=e: e}]
+        qp = so.minimize(lambda v: v @ v, ref.x, jac=lambda v: 2 * v, method="SLSQP", constraints=cons)
         assert w @ w <= qp.fun * (1 + 1e-6) + 1e-6
 
 
