@@ -1,0 +1,1 @@
+"""Quasi-static manipulation of a planar convex polygon by a planar hand."""

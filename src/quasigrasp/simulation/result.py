@@ -1,0 +1,107 @@
+"""What a quasi-static simulation run produces: one record per step, and the outcome.
+
+These types are the interface between the simulator (:mod:`quasigrasp.simulation.simulate`)
+and its consumers (the ``simulate`` command, the study, the GIF animation).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..motion import MotionStatus
+
+__all__ = ["SimulationResult", "SimulationStep"]
+
+FloatArray = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class SimulationStep:
+    """The state at the start of one step and what the velocity formulation said of it.
+
+    ``object_pose`` ``(x, y, theta)`` of the object frame in the world; ``joint_angles`` the
+    hand's theta; ``contact_points``/``contact_normals`` (n_c x 2, world; normals into the
+    object); ``object_velocity`` the twist ``(vx, vy, w)`` of the object frame's origin in
+    world coordinates (None when unstable/infeasible); ``contact_forces`` c_n;
+    ``contact_modes`` per contact; ``contact_bodies`` which hand body each contact is on
+    ("palm", "finger 0 link 1", ...); ``resolution`` for indeterminate steps: how the
+    indeterminacy was settled ("higher_order_stable", "higher_order_unstable",
+    "unresolved"), None otherwise.
+    """
+
+    index: int
+    time: float
+    object_pose: FloatArray
+    joint_angles: FloatArray
+    contact_points: FloatArray
+    contact_normals: FloatArray
+    status: MotionStatus
+    object_velocity: FloatArray | None
+    contact_forces: FloatArray | None
+    contact_modes: tuple[str, ...] | None
+    contact_bodies: tuple[str, ...] = ()
+    resolution: str | None = None
+
+    def to_dict(self) -> dict[str, Any]:
+        def arr(a: FloatArray | None) -> list[Any] | None:
+            return None if a is None else np.asarray(a).tolist()
+
+        return {
+            "index": self.index,
+            "time": self.time,
+            "object_pose": arr(self.object_pose),
+            "joint_angles": arr(self.joint_angles),
+            "contact_points": arr(self.contact_points),
+            "contact_normals": arr(self.contact_normals),
+            "status": self.status.value,
+            "object_velocity": arr(self.object_velocity),
+            "contact_forces": arr(self.contact_forces),
+            "contact_modes": None if self.contact_modes is None else list(self.contact_modes),
+            "contact_bodies": list(self.contact_bodies),
+            "resolution": self.resolution,
+        }
+
+
+@dataclass(frozen=True)
+class SimulationResult:
+    """A whole run: the steps, why it stopped, and the indeterminacy counts.
+
+    ``outcome``: "completed" (end of the trajectory), "unstable" (Theorem 4: the object
+    falls), "infeasible" (the hand would crush the object), "lost" (no contact left and
+    gravity acting: the object falls free), or "error" (with ``message``).
+    ``indeterminate_steps`` counts the first-order indeterminate steps, of which
+    ``resolved_steps`` were settled by the local potential-energy check.
+    """
+
+    steps: tuple[SimulationStep, ...]
+    outcome: str
+    message: str
+    indeterminate_steps: int = 0
+    resolved_steps: int = 0
+    scene: Any = field(default=None, repr=False, compare=False)
+
+    @property
+    def final_pose(self) -> FloatArray:
+        return self.steps[-1].object_pose if self.steps else np.full(3, np.nan)
+
+    def status_counts(self) -> dict[str, int]:
+        counts: dict[str, int] = {}
+        for s in self.steps:
+            counts[s.status.value] = counts.get(s.status.value, 0) + 1
+        return counts
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "outcome": self.outcome,
+            "message": self.message,
+            "n_steps": len(self.steps),
+            "indeterminate_steps": self.indeterminate_steps,
+            "resolved_steps": self.resolved_steps,
+            "status_counts": self.status_counts(),
+            "final_pose": np.asarray(self.final_pose).tolist(),
+            "steps": [s.to_dict() for s in self.steps],
+        }
