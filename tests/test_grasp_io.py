@@ -240,14 +240,7 @@ def test_bad_dict_names_field(data, field):
     assert _field_of(data) == field
 
 
-MIXED_BOOL_BUG = (
-    "quasigrasp.validation._to_float_array: a list mixing booleans and numbers, e.g. "
-    "[true, 0], becomes an int array under np.asarray, so the boolean is silently read as "
-    "1/0 instead of being rejected (an all-boolean list is rejected)"
-)
 
-
-@pytest.mark.xfail(strict=True, reason=MIXED_BOOL_BUG)
 @pytest.mark.parametrize(
     ("data", "field"),
     [(_contact(0, point=[True, 0]), "contacts[0].point"),

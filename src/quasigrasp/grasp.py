@@ -378,9 +378,7 @@ class Grasp:
             return cached
         w = self.wrench_matrix
         nf = 2 if self.n_q == 3 else 3  # force rows; the rest are moment rows
-        force_part = np.abs(w[:nf]).max()
-        moment_part = np.abs(w[nf:]).max()
-        length = moment_part / force_part if moment_part > 0.0 else 1.0
+        length = self._length_scale()
         row_scale = np.concatenate([np.ones(nf), np.full(self.n_q - nf, 1.0 / length)])
         wn = row_scale[:, None] * w
         gs = row_scale * self.external_wrench
@@ -392,6 +390,29 @@ class Grasp:
         result = NormalizedGrasp(wn, gs / force, b / vel, float(length), force, vel, row_scale)
         object.__setattr__(self, "_normalized", result)
         return result
+
+    def _length_scale(self) -> float:
+        """The characteristic length L of the grasp (see :mod:`quasigrasp.tolerances`).
+
+        With contact points: the largest distance of a contact (or the centre of mass) from
+        the reference point, so that moments that are pure roundoff (normals through the
+        reference point) stay negligible. In matrix form: max |moment entry| / max |force
+        entry|, moments below 1e-12 of the forces counting as none. 1 when there is no length.
+        """
+        if self.points is not None:
+            ref = self.reference_point if self.reference_point is not None else np.zeros(self.dimension)
+            dists = [np.linalg.norm(self.points - ref, axis=1).max()]
+            if self.gravity is not None:
+                dists.append(float(np.linalg.norm(self.gravity.center_of_mass - ref)))
+            length = float(max(dists))
+            return length if length > 0.0 else 1.0
+        w = self.wrench_matrix
+        nf = 2 if self.n_q == 3 else 3
+        force_part = float(np.abs(w[:nf]).max())
+        moment_part = float(np.abs(w[nf:]).max())
+        if moment_part <= 1e-12 * force_part:
+            return 1.0
+        return moment_part / force_part
 
     def with_changes(self, **changes: Any) -> Grasp:
         """A copy with some matrices replaced (e.g. another external wrench)."""

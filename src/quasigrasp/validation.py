@@ -38,10 +38,17 @@ class GraspInputError(ValueError):
         super().__init__(f"{field}: {problem}")
 
 
+def _contains_bool(value: Any) -> bool:
+    """True when a (nested) list/tuple holds a bool or numpy bool: JSON's true is not 1."""
+    if isinstance(value, list | tuple):
+        return any(isinstance(v, bool | np.bool_) or _contains_bool(v) for v in value)
+    return False
+
+
 def _to_float_array(value: Any, field: str) -> FloatArray:
     if isinstance(value, str | bytes | Mapping):
         raise GraspInputError(field, f"expected numbers, got {type(value).__name__}")
-    if isinstance(value, bool):
+    if isinstance(value, bool) or _contains_bool(value):
         raise GraspInputError(field, "expected numbers, got a boolean")
     try:
         arr = np.asarray(value)

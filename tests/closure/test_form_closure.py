@@ -259,14 +259,6 @@ def test_planar_normals_through_one_point(n_c):
     assert rg.hull_margin(rg.wrench_matrix(pts, nrm)) == -np.inf
 
 
-NOISE_BUG = (
-    "quasigrasp.grasp.Grasp.normalized: when every normal passes through the reference "
-    "point the moment rows of W_n are pure roundoff (~1e-17); the length scale "
-    "L = max|moment| / max|force| is then ~1e-17 and dividing the moment rows by L blows the "
-    "roundoff up to O(1), so rank is n_q and the LP can report form closure (d = 0.5 for a "
-    "disc with 9 contacts pointing at its centre)"
-)
-
 
 @pytest.mark.parametrize("kind", ["coplanar", "parallel"])
 def test_spatial_rank_deficient(kind):
@@ -300,7 +292,6 @@ def test_spatial_normals_through_a_point_off_the_reference():
     assert np.all(g.wrench_matrix.T @ r.certificate >= -1e-9)
 
 
-@pytest.mark.xfail(strict=True, reason=NOISE_BUG)
 def test_disc_normals_through_reference_point_no_form_closure():
     a = 2 * np.pi * np.arange(9) / 9
     pts = np.c_[np.cos(a), np.sin(a)]
@@ -309,7 +300,6 @@ def test_disc_normals_through_reference_point_no_form_closure():
     assert not r.form_closure and r.measure == 0.0
 
 
-@pytest.mark.xfail(strict=True, reason=NOISE_BUG)
 def test_sphere_normals_through_reference_point_no_form_closure():
     bad = 0
     for seed in range(20):
