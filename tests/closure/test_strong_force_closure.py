@@ -110,7 +110,11 @@ def test_theorem3_holds_when_the_printed_lp_is_infeasible():
         assert s.in_equilibrium
         np.testing.assert_array_equal(s.squeezable, [True, True, True, True, False])
         assert s.strong_force_closure and closure_type(f, s) == "strong_force"
-        assert not s.lp_feasible and s.null_intensities is None and np.isnan(s.objective)
+        # the printed LP (37) uses c_row in the grasp's units: feasible only for a small g_ext
+        if scale < 0.1:
+            assert s.lp_feasible and s.objective > 0
+        else:
+            assert not s.lp_feasible and s.null_intensities is None and np.isnan(s.objective)
 
 
 def test_not_in_equilibrium_is_not_strong_force_closure():

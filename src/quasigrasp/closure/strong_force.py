@@ -220,7 +220,10 @@ def strong_force_closure(
     squeeze = squeezable_contacts(w, engine)
     negative = c_row_n < -tol.positive
     covered = bool(np.all(squeeze[negative]))
-    sol = solve(strong_force_closure_lp(w, c_row_n, normalization), engine)
+    # the printed LP (37) takes c_row in the units of the grasp (c_row = -W^+ g_ext), so a
+    # large g_ext can make it infeasible within the box (28) although Theorem 3 holds
+    c_row = ng.intensity_to_physical(c_row_n)
+    sol = solve(strong_force_closure_lp(w, c_row, normalization), engine)
     if sol.status is LPStatus.UNBOUNDED:
         raise GraspInputError("normalization", "(A, h) does not bound the LP (28)")
     lp_feasible = sol.status is LPStatus.OPTIMAL
@@ -250,7 +253,7 @@ def strong_force_closure(
         objective=objective,
         null_intensities=c_null,
         lp_feasible=lp_feasible,
-        row_intensities=ng.intensity_to_physical(c_row_n),
+        row_intensities=c_row,
         in_equilibrium=in_equilibrium,
         squeezable=squeeze,
         max_null_intensities=per,
