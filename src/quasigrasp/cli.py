@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import importlib
 import importlib.util
+import os
 import sys
 from collections.abc import Sequence
 from typing import Any
@@ -94,6 +95,12 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 0
     except KeyboardInterrupt:
         return 130
+    except Exception as exc:  # a bug or a numerical failure: one line, unless debugging
+        if os.environ.get("QUASIGRASP_DEBUG"):
+            raise
+        click.echo(f"quasigrasp: internal error: {exc.__class__.__name__}: {_one_line(str(exc))} "
+                   "(set QUASIGRASP_DEBUG=1 for the traceback)", err=True)
+        return 1
     if isinstance(result, int):
         return result
     return 0
