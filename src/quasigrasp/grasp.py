@@ -66,6 +66,19 @@ def null_space(matrix: FloatArray, rtol: float = DEFAULT_TOLERANCES.rank) -> Flo
     return vt[r:].T.copy()
 
 
+def clean_roundoff(values: FloatArray, magnitudes: FloatArray, rtol: float = 1e-12) -> FloatArray:
+    """``values`` with entries below ``rtol`` times their ``magnitudes`` set to exactly 0.
+
+    A hand velocity tangent to the surface has a normal component that is pure roundoff
+    (~1e-17); left alone, normalisation by the largest |J_n theta_dot| would blow it up.
+
+    >>> clean_roundoff(np.array([2.8e-17, 0.5]), np.array([0.7, 0.5])).tolist()
+    [0.0, 0.5]
+    """
+    out = np.where(np.abs(values) <= rtol * np.abs(magnitudes), 0.0, values)
+    return out + 0.0
+
+
 def _cross2(p: FloatArray, n: FloatArray) -> FloatArray:
     return p[..., 0] * n[..., 1] - p[..., 1] * n[..., 0]
 
@@ -286,7 +299,7 @@ class Grasp:
             if hand_normal_velocity is not None:
                 raise GraspInputError("hand_velocity", "give hand_velocity or hand_normal_velocity, not both")
             hv = as_matrix(hand_velocity, "contacts.hand_velocity", rows=pts.shape[0], cols=dim)
-            b = np.einsum("ij,ij->i", nrm, hv)
+            b = clean_roundoff(np.einsum("ij,ij->i", nrm, hv), np.linalg.norm(hv, axis=1))
         elif hand_normal_velocity is not None:
             b = as_vector(hand_normal_velocity, "hand_normal_velocity", length=pts.shape[0])
         else:

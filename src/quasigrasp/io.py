@@ -38,7 +38,7 @@ from typing import Any
 
 import numpy as np
 
-from .grasp import Grasp, Gravity
+from .grasp import Grasp, Gravity, clean_roundoff
 from .validation import GraspInputError, as_matrix, as_vector, check_keys
 
 __all__ = ["grasp_from_dict", "grasp_to_dict", "load_grasp", "read_grasp_data", "save_grasp"]
@@ -130,7 +130,10 @@ def grasp_from_dict(data: Any) -> Grasp:
         unit = nrm / np.linalg.norm(nrm, axis=1)[:, None]
         kwargs["normal_jacobian"] = hand.normal_jacobian(pts, unit)
         kwargs["joint_velocity"] = hand.joint_velocities
-        kwargs["hand_normal_velocity"] = hand.hand_normal_velocity(pts, unit)
+        jn = kwargs["normal_jacobian"]
+        palm_speed = 0.0 if hand.model.palm is None else float(np.abs(hand.model.palm.twist).sum())
+        scale = np.abs(jn) @ np.abs(hand.joint_velocities) + palm_speed * (1.0 + np.abs(pts).sum(axis=1))
+        kwargs["hand_normal_velocity"] = clean_roundoff(hand.hand_normal_velocity(pts, unit), scale)
         kwargs["hand"] = hand
     elif any("finger" in c or "link" in c for c in contacts):
         i = next(i for i, c in enumerate(contacts) if "finger" in c or "link" in c)
@@ -144,7 +147,7 @@ def grasp_from_dict(data: Any) -> Grasp:
             jac = as_matrix(j, f"contacts[{i}].jacobian", rows=dim, cols=theta_dot.shape[0])
             rows.append((nrm[i] / np.linalg.norm(nrm[i])) @ jac)
         jn = np.array(rows)
-        kwargs["hand_normal_velocity"] = jn @ theta_dot
+        kwargs["hand_normal_velocity"] = clean_roundoff(jn @ theta_dot, np.abs(jn) @ np.abs(theta_dot))
         kwargs["normal_jacobian"] = jn
         kwargs["joint_velocity"] = theta_dot
     else:

@@ -327,10 +327,6 @@ def test_unbounded_velocity_formulation_is_unstable_zero_hand_velocity():
     assert qg.predict_motion(g).status.value == UNS
 
 
-@pytest.mark.xfail(strict=True, raises=RuntimeError, reason=(
-    "library bug: HiGHS (presolve off) returns model status Unknown on this unbounded velocity "
-    "formulation; lp/highs.py solve_highs maps it to LPStatus.ERROR and predict_motion raises "
-    "RuntimeError instead of answering 'unstable' (scipy linprog: unbounded)"))
 def test_unbounded_velocity_formulation_is_unstable_with_hand_velocity():
     assert gen.lp_velocity(np.array(W_UNKNOWN), np.array(G_UNKNOWN), np.array(B_UNKNOWN))[0] == "unbounded"
     g = qg.Grasp.from_matrices(W_UNKNOWN, G_UNKNOWN, B_UNKNOWN)

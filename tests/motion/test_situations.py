@@ -397,10 +397,6 @@ def test_tangential_finger_motion_is_first_order_stable_in_an_axis_aligned_frame
     assert qg.predict_motion(fingers_on_floor(0.0)).status.value == FOS
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "library bug: Grasp.normalized() takes velocity_scale = max|J_n theta_dot| even when that is "
-    "rounding noise (2.8e-17 from purely tangential hand velocities), so the noise becomes +-1 after "
-    "normalisation and the status flips to infeasible / indeterminate depending on the frame"))
 @pytest.mark.parametrize("theta", [0.2, 0.3])
 def test_tangential_finger_motion_status_does_not_depend_on_the_frame(theta):
     assert qg.predict_motion(fingers_on_floor(theta)).status.value == FOS

@@ -68,14 +68,28 @@ def _new_highs() -> highspy.Highs:
     return h
 
 
+#: tried in turn while HiGHS answers "Unknown" (seen with the dual simplex on some
+#: unbounded LPs; the primal simplex, or presolve, then settles them)
+_STRATEGIES: tuple[dict[str, object], ...] = (
+    {"presolve": "off", "solver": "simplex"},
+    {"presolve": "off", "solver": "simplex", "simplex_strategy": 4},
+    {"presolve": "on", "solver": "simplex"},
+)
+
+
 def _run(problem: LinearProgram, cost: np.ndarray) -> tuple[highspy.Highs, highspy.HighsModelStatus]:
-    h = _new_highs()
-    h.setOptionValue("output_flag", False)
-    h.setOptionValue("presolve", "off")
-    h.setOptionValue("solver", "simplex")
-    h.passModel(_to_highs(problem, cost))
-    h.run()
-    return h, h.getModelStatus()
+    model = _to_highs(problem, cost)
+    for options in _STRATEGIES:
+        h = _new_highs()
+        h.setOptionValue("output_flag", False)
+        for key, value in options.items():
+            h.setOptionValue(key, value)
+        h.passModel(model)
+        h.run()
+        status = h.getModelStatus()
+        if status not in (highspy.HighsModelStatus.kUnknown, highspy.HighsModelStatus.kNotset):
+            break
+    return h, status
 
 
 def solve_highs(problem: LinearProgram) -> LPSolution:
