@@ -141,6 +141,34 @@ def _cone_is_trivial(a_p: FloatArray, a_z: FloatArray, engine: str, tol: float) 
     return -sol.objective <= tol
 
 
+def _largest_dual_support(w: FloatArray, g: FloatArray, b: FloatArray, z: float, engine: str,
+                          tol: float) -> NDArray[np.bool_]:
+    """Contacts with a positive intensity in some optimal c of the force formulation.
+
+    Homogenised so that the optimal set becomes a cone: ``max 1^T t  s.t.  W c = -g lam,
+    b^T c = z lam, c - t >= 0, 0 <= t <= 1, lam >= 1``; at the optimum t is the indicator
+    of the largest support (a sum of optimal solutions is one, after scaling).
+    """
+    n_q, n_c = w.shape
+    # variables (c, t, lam)
+    top = np.hstack([w, np.zeros((n_q, n_c)), g[:, None]])
+    mid = np.hstack([b[None, :], np.zeros((1, n_c)), np.array([[-z]])])
+    bot = np.hstack([np.eye(n_c), -np.eye(n_c), np.zeros((n_c, 1))])
+    a = np.vstack([top, mid, bot])
+    row_lower = np.concatenate([np.zeros(n_q + 1), np.zeros(n_c)])
+    row_upper = np.concatenate([np.zeros(n_q + 1), np.full(n_c, np.inf)])
+    slack = 1e-9 * (1.0 + abs(z))
+    row_lower[n_q] -= slack
+    row_upper[n_q] += slack
+    cost = np.concatenate([np.zeros(n_c), -np.ones(n_c), [0.0]])
+    col_lower = np.concatenate([np.zeros(2 * n_c), [1.0]])
+    col_upper = np.concatenate([np.full(n_c, np.inf), np.ones(n_c), [np.inf]])
+    sol = solve(LinearProgram(cost, a, row_lower, row_upper, col_lower, col_upper), engine)
+    if sol.status is not LPStatus.OPTIMAL:
+        return np.zeros(n_c, dtype=bool)
+    return sol.x[n_c : 2 * n_c] > 0.5
+
+
 def _descent_twist(w: FloatArray, g: FloatArray, engine: str) -> FloatArray | None:
     """A twist d with W^T d >= 0 and g^T d > 0 (unboundedness ray), in a unit box."""
     n_q, n_c = w.shape
@@ -228,6 +256,11 @@ def predict_motion(grasp: Grasp, engine: str = "highs", tie_break: str = "auto")
         unique = _cone_is_trivial(a_p, a_z, engine, tol.optimality)
 
     forces = ng.intensity_to_physical(y) + 0.0
+    if not unique:
+        # the active contacts of Theorem 5 are those with a positive intensity in *some*
+        # optimal solution (the largest support): independent of which dual the solver found
+        positive = positive | _largest_dual_support(w, g, b, float(b @ y), engine, tol.positive)
+        a_p = a[positive]
     active = tuple(int(i) for i in np.flatnonzero(positive))
     free = null_space(a_p, tol.rank) if a_p.shape[0] else np.eye(n_q)
     rank_ac = numerical_rank(a_p, tol.rank) if a_p.shape[0] else 0
