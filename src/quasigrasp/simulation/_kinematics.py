@@ -1,0 +1,208 @@
+"""Private kinematics of the simulator: exact twist integration, contact gap functions and
+the Gauss-Newton projection that keeps maintained contacts closed.
+
+A *gap function* ``gap(pose, hand, theta)`` is the signed distance of one contact pair
+(positive apart, zero touching, negative penetrating) as a function of the object's pose
+with the hand at ``(hand, theta)``. It is built from a
+:class:`~quasigrasp.hand.HandContact` by naming the features that touch (object vertex on a
+palm edge, object edge on a palm vertex, object vertex on a link, fingertip on the object),
+so it can be evaluated at any other pose: the nonlinear counterpart of a row of eq (3).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..geometry.polygon import ConvexPolygon, rotation_2d
+from ..hand.chain import PlanarHand
+from ..hand.contacts import HandContact
+
+FloatArray = NDArray[np.float64]
+GapFunction = Callable[[FloatArray, Any, Any], float]
+
+
+def integrate_twist(pose: Any, twist: Any, dt: float) -> FloatArray:
+    """The pose reached by holding the world-frame twist ``(vx, vy, w)`` of the pose's origin
+    for ``dt``: a rotation by ``w dt`` about the instantaneous centre
+    ``c = p + (-vy, vx) / w`` (a translation when ``w = 0``), not an Euler step.
+
+    >>> integrate_twist([1.0, 0.0, 0.0], [0.0, 1.0, 1.0], math.pi).round(9).tolist()
+    [-1.0, 0.0, 3.141592654]
+    """
+    q = np.asarray(pose, dtype=float)
+    v = np.asarray(twist, dtype=float)
+    angle = float(v[2]) * dt
+    if abs(angle) < 1e-12:
+        return np.array([q[0] + v[0] * dt, q[1] + v[1] * dt, q[2] + angle])
+    c = q[:2] + np.array([-v[1], v[0]]) / v[2]
+    p = c + rotation_2d(angle) @ (q[:2] - c)
+    return np.array([p[0], p[1], q[2] + angle])
+
+
+
+def signed_distance(vertices: FloatArray, normals: FloatArray, p: FloatArray) -> float:
+    """Signed distance from ``p`` to a convex polygon (world vertices CCW, outward normals)."""
+    c = np.einsum("ij,ij->i", normals, p - vertices)
+    if np.max(c) <= 0.0:
+        return float(np.max(c))
+    w = np.roll(vertices, -1, axis=0)
+    d = w - vertices
+    t = np.clip(np.einsum("ij,ij->i", p - vertices, d) / np.einsum("ij,ij->i", d, d), 0.0, 1.0)
+    nearest = vertices + t[:, None] * d
+    return float(np.min(np.linalg.norm(p - nearest, axis=1)))
+
+
+def _world_polygon(polygon: ConvexPolygon, pose: FloatArray) -> tuple[FloatArray, FloatArray]:
+    r = rotation_2d(float(pose[2]))
+    return polygon.vertices @ r.T + pose[:2], polygon.normals @ r.T
+
+
+def _vertex_on_palm_edge(polygon: ConvexPolygon, k: int, j: int) -> GapFunction:
+    body = polygon.vertices[k]
+
+    def gap(q: FloatArray, hand: PlanarHand, theta: Any) -> float:
+        palm = hand.palm.world_shape()
+        v = rotation_2d(float(q[2])) @ body + q[:2]
+        return float(palm.normals[j] @ (v - palm.vertices[j]))
+
+    return gap
+
+
+def _edge_on_hand_point(polygon: ConvexPolygon, i: int, point: Callable[[PlanarHand, Any], FloatArray],
+                        radius: float = 0.0) -> GapFunction:
+    start, normal = polygon.vertices[i], polygon.normals[i]
+
+    def gap(q: FloatArray, hand: PlanarHand, theta: Any) -> float:
+        r = rotation_2d(float(q[2]))
+        return float((r @ normal) @ (point(hand, theta) - (r @ start + q[:2])) - radius)
+
+    return gap
+
+
+def _palm_vertex(m: int) -> Callable[[PlanarHand, Any], FloatArray]:
+    return lambda hand, theta: hand.palm.world_shape().vertices[m]
+
+
+def _vertex_on_link(polygon: ConvexPolygon, k: int, finger: int, link: int, side: float) -> GapFunction:
+    body = polygon.vertices[k]
+
+    def gap(q: FloatArray, hand: PlanarHand, theta: Any) -> float:
+        seg = hand.fingers[finger].link_segments(np.asarray(theta)[hand.joint_slice(finger)])[link]
+        u = (seg[1] - seg[0]) / np.linalg.norm(seg[1] - seg[0])
+        m = side * np.array([-u[1], u[0]])
+        v = rotation_2d(float(q[2])) @ body + q[:2]
+        return float(m @ (v - seg[0]))
+
+    return gap
+
+
+def _fingertip(polygon: ConvexPolygon, finger: int) -> GapFunction:
+    def gap(q: FloatArray, hand: PlanarHand, theta: Any) -> float:
+        f = hand.fingers[finger]
+        tip = f.fingertip(np.asarray(theta)[hand.joint_slice(finger)])
+        verts, normals = _world_polygon(polygon, q)
+        return signed_distance(verts, normals, tip) - f.fingertip_radius
+
+    return gap
+
+
+def _fixed_normal_vertex(polygon: ConvexPolygon, k: int, point: FloatArray, normal: FloatArray) -> GapFunction:
+    body = polygon.vertices[k]
+    n = np.asarray(normal, dtype=float)
+
+    def gap(q: FloatArray, hand: PlanarHand, theta: Any) -> float:
+        v = rotation_2d(float(q[2])) @ body + q[:2]
+        return float(n @ (v - point))
+
+    return gap
+
+
+def gap_function(polygon: ConvexPolygon, pose: Any, hc: HandContact, hand: PlanarHand, theta: Any) -> GapFunction:
+    """The gap function of the contact ``hc`` found with the object at ``pose``."""
+    c = hc.contact
+    if hc.body == "fingertip":
+        return _fingertip(polygon, int(hc.finger))  # type: ignore[arg-type]
+    if hc.body == "link":
+        finger, link = int(hc.finger), int(hc.link)  # type: ignore[arg-type]
+        seg = hand.fingers[finger].link_segments(np.asarray(theta)[hand.joint_slice(finger)])[link]
+        u = seg[1] - seg[0]
+        left = np.array([-u[1], u[0]])
+        side = 1.0 if float(left @ np.asarray(c.normal)) >= 0.0 else -1.0
+        return _vertex_on_link(polygon, c.feature, finger, link, side)
+    # palm
+    assert hand.palm is not None
+    palm = hand.palm.world_shape()
+    other = int(c.other_feature)  # type: ignore[arg-type]
+    if c.other_kind == "vertex" and c.kind == "vertex":  # vertex-vertex (ambiguous): fixed normal
+        normal = c.normal if c.normal is not None else np.array([0.0, 1.0])
+        return _fixed_normal_vertex(polygon, c.feature, palm.vertices[other], -np.asarray(normal))
+    if c.kind == "vertex":
+        return _vertex_on_palm_edge(polygon, c.feature, other)
+    if c.other_kind == "vertex":
+        return _edge_on_hand_point(polygon, c.feature, _palm_vertex(other))
+    # edge-edge end: a palm vertex on the object's edge, or an object vertex on the palm's edge
+    p = np.asarray(c.point)
+    n_b = palm.n_vertices
+    ends_b = (other, (other + 1) % n_b)
+    dist_b = [float(np.linalg.norm(palm.vertices[m] - p)) for m in ends_b]
+    verts, _ = _world_polygon(polygon, np.asarray(pose, dtype=float))
+    ends_a = (c.feature, (c.feature + 1) % polygon.n_vertices)
+    dist_a = [float(np.linalg.norm(verts[k] - p)) for k in ends_a]
+    if min(dist_b) < min(dist_a):
+        return _edge_on_hand_point(polygon, c.feature, _palm_vertex(ends_b[int(np.argmin(dist_b))]))
+    return _vertex_on_palm_edge(polygon, ends_a[int(np.argmin(dist_a))], other)
+
+
+def gap_functions(polygon: ConvexPolygon, pose: Any, contacts: Sequence[HandContact], hand: PlanarHand,
+                  theta: Any) -> list[GapFunction]:
+    """Gap functions of ``contacts`` (found with the object at ``pose``)."""
+    return [gap_function(polygon, pose, c, hand, theta) for c in contacts]
+
+
+def project_pose(
+    pose: FloatArray,
+    gaps: Sequence[GapFunction],
+    hand: Any,
+    theta: Any,
+    length: float,
+    tol: float,
+    max_iterations: int = 12,
+) -> tuple[FloatArray, bool, float]:
+    """Gauss-Newton on the gaps: the pose near ``pose`` where every gap is ~0.
+
+    Each iteration takes the least-norm correction (rotation scaled by the object size
+    ``length``) of the linearised gaps, with a finite-difference Jacobian. Returns the pose,
+    whether ``max |gap| <= tol`` was reached, and that residual.
+    """
+    q = np.asarray(pose, dtype=float).copy()
+    if not gaps:
+        return q, True, 0.0
+    scale = np.array([1.0, 1.0, 1.0 / length])
+    h = 1e-7 * length
+
+    def residual(x: FloatArray) -> FloatArray:
+        return np.array([g(x, hand, theta) for g in gaps])
+
+    r = residual(q)
+    worst = float(np.max(np.abs(r)))
+    for _ in range(max_iterations):
+        if worst <= tol:
+            return q, True, worst
+        jac = np.empty((len(gaps), 3))
+        for k in range(3):
+            dq = np.zeros(3)
+            dq[k] = h * scale[k]
+            jac[:, k] = (residual(q + dq) - residual(q - dq)) / (2.0 * h)
+        step, *_ = np.linalg.lstsq(jac, -r, rcond=1e-10)
+        q_new = q + step * scale
+        r_new = residual(q_new)
+        worst_new = float(np.max(np.abs(r_new)))
+        if not math.isfinite(worst_new) or worst_new > 2.0 * worst + tol:
+            return q, False, worst
+        q, r, worst = q_new, r_new, worst_new
+    return q, worst <= tol, worst
