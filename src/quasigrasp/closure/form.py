@@ -37,6 +37,19 @@ class Normalization:
     h: FloatArray
 
     @classmethod
+    def coerce(cls, value: Normalization | tuple[ArrayLike, ArrayLike] | None, n_c: int) -> Normalization | None:
+        """None (the default box), a Normalization, or a pair (A, h), checked for n_c contacts."""
+        if value is None:
+            return None
+        if isinstance(value, Normalization):
+            if value.A.shape[1] != n_c:
+                raise GraspInputError("normalization.A", f"expected {n_c} columns, got {value.A.shape[1]}")
+            return value
+        if not isinstance(value, tuple | list) or len(value) != 2:
+            raise GraspInputError("normalization", "expected a pair (A, h)")
+        return cls.of(value[0], value[1], n_c)
+
+    @classmethod
     def of(cls, A: ArrayLike, h: ArrayLike, n_c: int) -> Normalization:
         a = as_matrix(A, "normalization.A", cols=n_c)
         hv = as_vector(h, "normalization.h", length=a.shape[0])
@@ -148,12 +161,7 @@ def form_closure(
     ng = grasp.normalized()
     w = ng.wrench_matrix
     n_q, n_c = w.shape
-    if normalization is not None and not isinstance(normalization, Normalization):
-        if not isinstance(normalization, tuple | list) or len(normalization) != 2:
-            raise GraspInputError("normalization", "expected a pair (A, h)")
-        normalization = Normalization.of(normalization[0], normalization[1], n_c)
-    elif isinstance(normalization, Normalization) and normalization.A.shape[1] != n_c:
-        raise GraspInputError("normalization.A", f"expected {n_c} columns, got {normalization.A.shape[1]}")
+    normalization = Normalization.coerce(normalization, n_c)
     rank = numerical_rank(w, tol.rank)
     sol = solve(form_closure_lp(w, normalization), engine)
     if sol.status is LPStatus.UNBOUNDED:

@@ -206,11 +206,7 @@ def strong_force_closure(
     tol = grasp.tolerances
     ng = grasp.normalized()
     w = ng.wrench_matrix
-    _, n_c = w.shape
-    if normalization is not None and not isinstance(normalization, Normalization):
-        if not isinstance(normalization, tuple | list) or len(normalization) != 2:
-            raise GraspInputError("normalization", "expected a pair (A, h)")
-        normalization = Normalization.of(normalization[0], normalization[1], n_c)
+    normalization = Normalization.coerce(normalization, w.shape[1])
     if form is None:
         form = form_closure(grasp, normalization, engine)
     c_row_n = -np.linalg.pinv(w) @ ng.external_wrench
