@@ -206,7 +206,8 @@ def strong_force_closure(
     tol = grasp.tolerances
     ng = grasp.normalized()
     w = ng.wrench_matrix
-    normalization = Normalization.coerce(normalization, w.shape[1])
+    n_c = w.shape[1]
+    normalization = Normalization.coerce(normalization, n_c)
     if form is None:
         form = form_closure(grasp, normalization, engine)
     c_row_n = -np.linalg.pinv(w) @ ng.external_wrench
