@@ -10,7 +10,7 @@ import pytest
 from quasigrasp import Grasp, Gravity, MotionStatus, predict_motion
 from quasigrasp.geometry import ConvexPolygon
 from quasigrasp.hand import Finger, Palm, PlanarHand, find_contacts
-from quasigrasp.paper import figure_four, figure_five
+from quasigrasp.paper import figure_five, figure_four
 from quasigrasp.simulation.stability import ContactState, resolve_indeterminate
 from quasigrasp.validation import GraspInputError
 

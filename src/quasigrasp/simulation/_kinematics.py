@@ -11,6 +11,7 @@ so it can be evaluated at any other pose: the nonlinear counterpart of a row of 
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Callable, Sequence
 from typing import Any
@@ -62,13 +63,74 @@ def _world_polygon(polygon: ConvexPolygon, pose: FloatArray) -> tuple[FloatArray
     return polygon.vertices @ r.T + pose[:2], polygon.normals @ r.T
 
 
+_PALM_CACHE: dict[int, tuple[Any, FloatArray, FloatArray]] = {}
+
+
+def palm_geometry(palm: Any) -> tuple[FloatArray, FloatArray]:
+    """World vertices and outward normals of a palm (cached per palm object)."""
+    hit = _PALM_CACHE.get(id(palm))
+    if hit is not None and hit[0] is palm:
+        return hit[1], hit[2]
+    if len(_PALM_CACHE) > 256:
+        _PALM_CACHE.clear()
+    r = rotation_2d(float(palm.pose[2]))
+    verts = palm.shape.vertices @ r.T + palm.pose[:2]
+    normals = palm.shape.normals @ r.T
+    _PALM_CACHE[id(palm)] = (palm, verts, normals)
+    return verts, normals
+
+
+def penetration_depth(polygon: ConvexPolygon, pose: FloatArray, hand: PlanarHand, theta: Any) -> float:
+    """How deep the hand and the object interpenetrate (0 when they do not): object vertices in
+    the palm, palm vertices in the object, fingertip disks and (sampled) links in the object."""
+    verts, normals = _world_polygon(polygon, pose)
+    offsets = np.einsum("ij,ij->i", normals, verts)
+    depth = 0.0
+
+    def inside(points: FloatArray, v: FloatArray, n: FloatArray) -> float:
+        c = points @ n.T - np.einsum("ij,ij->i", n, v)[None, :]
+        return float(max(0.0, -np.max(c, axis=1).min())) if len(points) else 0.0
+
+    if hand.palm is not None:
+        pv, pn = palm_geometry(hand.palm)
+        depth = max(depth, inside(verts, pv, pn), inside(pv, verts, normals))
+    th = np.asarray(theta, dtype=float)
+    for i, f in enumerate(hand.fingers):
+        joints = f.joint_positions(th[hand.joint_slice(i)])
+        tip = joints[-1]
+        depth = max(depth, f.fingertip_radius - signed_distance(verts, normals, tip))
+        for a, b in itertools.pairwise(joints):
+            depth = max(depth, segment_depth(normals, offsets, a, b))
+    return depth
+
+
+def segment_depth(normals: FloatArray, offsets: FloatArray, a: FloatArray, b: FloatArray) -> float:
+    """Exact depth ``max_s min_i (o_i - n_i . p(s))`` of the segment ``a-b`` inside the polygon
+    ``{x : n_i . x <= o_i}`` (0 when outside): the maximum of a concave piecewise-linear
+    function, found at an end or where two of its lines cross."""
+    lo = offsets - normals @ a
+    slope = -(normals @ (b - a))
+    cand = [0.0, 1.0]
+    n = len(lo)
+    for i in range(n):
+        for j in range(i + 1, n):
+            den = slope[i] - slope[j]
+            if den != 0.0:
+                s = (lo[j] - lo[i]) / den
+                if 0.0 < s < 1.0:
+                    cand.append(float(s))
+    ss = np.array(cand)
+    values = np.min(lo[None, :] + ss[:, None] * slope[None, :], axis=1)
+    return float(max(0.0, values.max()))
+
+
 def _vertex_on_palm_edge(polygon: ConvexPolygon, k: int, j: int) -> GapFunction:
     body = polygon.vertices[k]
 
     def gap(q: FloatArray, hand: PlanarHand, theta: Any) -> float:
-        palm = hand.palm.world_shape()
+        pv, pn = palm_geometry(hand.palm)
         v = rotation_2d(float(q[2])) @ body + q[:2]
-        return float(palm.normals[j] @ (v - palm.vertices[j]))
+        return float(pn[j] @ (v - pv[j]))
 
     return gap
 
@@ -85,7 +147,7 @@ def _edge_on_hand_point(polygon: ConvexPolygon, i: int, point: Callable[[PlanarH
 
 
 def _palm_vertex(m: int) -> Callable[[PlanarHand, Any], FloatArray]:
-    return lambda hand, theta: hand.palm.world_shape().vertices[m]
+    return lambda hand, theta: palm_geometry(hand.palm)[0][m]
 
 
 def _vertex_on_link(polygon: ConvexPolygon, k: int, finger: int, link: int, side: float) -> GapFunction:
@@ -172,13 +234,32 @@ def project_pose(
     length: float,
     tol: float,
     max_iterations: int = 12,
+    unilateral: Sequence[GapFunction] = (),
 ) -> tuple[FloatArray, bool, float]:
-    """Gauss-Newton on the gaps: the pose near ``pose`` where every gap is ~0.
+    """Gauss-Newton on the gaps: the pose near ``pose`` where every gap in ``gaps`` is ~0 and
+    every gap in ``unilateral`` is >= -tol (those that would penetrate are closed to 0 too).
 
     Each iteration takes the least-norm correction (rotation scaled by the object size
     ``length``) of the linearised gaps, with a finite-difference Jacobian. Returns the pose,
     whether ``max |gap| <= tol`` was reached, and that residual.
     """
+    equal = list(gaps)
+    others = list(unilateral)
+    q = np.asarray(pose, dtype=float)
+    for _ in range(len(others) + 1):
+        q, ok, worst = _gauss_newton(q, equal, hand, theta, length, tol, max_iterations)
+        if not ok:
+            return q, False, worst
+        bad = [g for g in others if g(q, hand, theta) < -tol]
+        if not bad:
+            return q, True, worst
+        equal += bad
+        others = [g for g in others if g not in bad]
+    return q, False, worst
+
+
+def _gauss_newton(pose: FloatArray, gaps: Sequence[GapFunction], hand: Any, theta: Any, length: float, tol: float,
+                  max_iterations: int) -> tuple[FloatArray, bool, float]:
     q = np.asarray(pose, dtype=float).copy()
     if not gaps:
         return q, True, 0.0

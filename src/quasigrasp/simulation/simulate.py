@@ -49,7 +49,7 @@ from ..hand.chain import PlanarHand
 from ..hand.contacts import HandContact, find_contacts, grasp_from_contacts
 from ..motion import MotionResult, MotionStatus, predict_motion
 from ..validation import GraspInputError
-from ._kinematics import GapFunction, gap_functions, integrate_twist, project_pose
+from ._kinematics import GapFunction, gap_functions, integrate_twist, penetration_depth, project_pose
 from .result import SimulationResult, SimulationStep
 from .scene import Scene
 from .stability import ContactState, resolve_indeterminate
@@ -101,6 +101,7 @@ class _Simulator:
         self.tol = scene.contact_tolerance
         self.size = float(np.max(np.linalg.norm(scene.polygon.vertices, axis=1)))
         self.higher_order_unstable = higher_order_unstable
+        self._n_active = 0
 
     # ------------------------------------------------------------------ one state
     def gravity(self, q: FloatArray) -> Gravity:
@@ -122,55 +123,70 @@ class _Simulator:
         return _Analysis(contacts, predict_motion(grasp))
 
     # ------------------------------------------------------------------ one step
-    def _trial(self, t: float, q: FloatArray, twist: FloatArray, h: float,
-               gaps: Sequence[GapFunction]) -> tuple[FloatArray, PlanarHand, FloatArray, list[HandContact]] | None:
+    def _trial(self, t: float, q: FloatArray, twist: FloatArray, h: float, gaps: Sequence[GapFunction],
+               unilateral: Sequence[GapFunction]) -> tuple[FloatArray, PlanarHand, FloatArray, float] | None:
+        """Advance by ``h`` and project; (pose, hand, theta, penetration depth) or None."""
         t1 = t + h
         theta1 = self.scene.joint_angles(t1)
         hand1 = self.scene.hand_at(t1)
         predicted = integrate_twist(q, twist, h)
         q1, ok, _ = project_pose(predicted, gaps, hand1, theta1, self.size, 1e-3 * self.tol)
+        if not ok and unilateral:  # over-determined: keep only the loaded contacts closed
+            q1, ok, _ = project_pose(predicted, gaps[: self._n_active], hand1, theta1, self.size, 1e-3 * self.tol,
+                                     unilateral=[*gaps[self._n_active:], *unilateral])
         if not ok:
             return None
+        return q1, hand1, theta1, penetration_depth(self.polygon, q1, hand1, theta1)
+
+    def _accept(self, t1: float, q1: FloatArray, hand1: PlanarHand, theta1: FloatArray) -> bool:
         found = find_contacts(hand1, theta1, self.polygon, q1, self.tol)
-        return q1, hand1, theta1, [c for c in found if c.penetrating]
+        return not any(c.penetrating for c in found)
 
     def advance(self, t: float, q: FloatArray, twist: FloatArray, analysis: _Analysis,
                 hand: PlanarHand, theta: FloatArray, dt: float) -> tuple[float, FloatArray] | None:
-        """(t1, q1) after one step of at most ``dt``, or None when projection keeps failing."""
-        assert analysis.motion is not None and analysis.motion.contact_modes is not None
-        kept = [c for c, m in zip(analysis.contacts, analysis.motion.contact_modes, strict=True) if m == "maintained"]
-        gaps = gap_functions(self.polygon, q, kept, hand, theta)
+        """(t1, q1) after one step of at most ``dt``, or None when projection keeps failing.
+
+        Maintained contacts are closed to gap 0; if they cannot all be (over-determined by
+        second-order effects), the loaded ones (positive c_n) are, and the others only kept
+        from penetrating.
+        """
+        m = analysis.motion
+        assert m is not None and m.contact_modes is not None
+        active = set(m.active_contacts)
+        kept = [i for i, mode in enumerate(m.contact_modes) if mode == "maintained"]
+        order = [i for i in kept if i in active] + [i for i in kept if i not in active]
+        self._n_active = sum(i in active for i in kept)
+        gaps = gap_functions(self.polygon, q, [analysis.contacts[i] for i in order], hand, theta)
+        unilateral: list[GapFunction] = []
         s = 1.0
-        extra_added = False
         for _ in range(_MAX_HALVINGS + 1):
-            trial = self._trial(t, q, twist, s * dt, gaps)
+            trial = self._trial(t, q, twist, s * dt, gaps, unilateral)
             if trial is None:
                 s *= 0.5
                 continue
-            q1, hand1, theta1, pens = trial
-            if not pens:
-                return t + s * dt, q1
+            q1, hand1, theta1, depth = trial
+            if depth <= self.tol:
+                if self._accept(t + s * dt, q1, hand1, theta1):
+                    return t + s * dt, q1
+                depth = 2.0 * self.tol
             # a contact forms inside the step: shorten the step to the moment it closes
-            forming = gap_functions(self.polygon, q1, pens, hand1, theta1)
             lo, hi = 0.0, s
-            best: tuple[float, FloatArray] | None = None
+            best: tuple[float, FloatArray, PlanarHand, FloatArray] | None = None
             for _ in range(_MAX_BISECTIONS):
                 mid = 0.5 * (lo + hi)
-                trial = self._trial(t, q, twist, mid * dt, gaps)
-                if trial is None or trial[3]:
+                trial = self._trial(t, q, twist, mid * dt, gaps, unilateral)
+                if trial is None or trial[3] > self.tol:
                     hi = mid
                     continue
-                qm, hand_m, theta_m, _ = trial
-                lo, best = mid, (t + mid * dt, qm)
-                if min(f(qm, hand_m, theta_m) for f in forming) <= self.tol:
-                    return best
-                if hi - lo < 1e-12:
+                lo = mid
+                best = (t + mid * dt, trial[0], trial[1], trial[2])
+                if trial[3] > 0.0 or hi - lo < 1e-9:  # touching within the tolerance
                     break
-            if best is not None and lo > 1e-6:
-                return best
-            if not extra_added:  # the contact was already (nearly) closed: keep it closed
-                gaps = [*gaps, *forming]
-                extra_added = True
+            if best is not None and lo > 1e-6 and self._accept(*best):
+                return best[0], best[1]
+            if not unilateral:  # contacts that would penetrate are kept closed instead
+                found = find_contacts(hand1, theta1, self.polygon, q1, self.tol)
+                unilateral = gap_functions(self.polygon, q1, [c for c in found if c.contact.gap < 0.0], hand1, theta1)
                 continue
             s *= 0.5
         return None

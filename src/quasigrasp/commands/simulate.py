@@ -1,0 +1,54 @@
+"""``quasigrasp simulate SCENE``: quasi-static manipulation along a joint trajectory."""
+
+from __future__ import annotations
+
+import json
+
+import click
+
+__all__ = ["simulate"]
+
+
+def _vec(a: object) -> str:
+    import numpy as np
+
+    if a is None:
+        return "-"
+    return "(" + ", ".join(f"{x:.4g}" for x in np.asarray(a, dtype=float)) + ")"
+
+
+@click.command("simulate")
+@click.argument("scene_file", metavar="SCENE", type=click.Path(dir_okay=False, path_type=str))
+@click.option("--json", "as_json", is_flag=True, help="Print SimulationResult.to_dict() as JSON.")
+@click.option("--steps", type=click.IntRange(min=1), default=None, help="Override the scene's number of steps.")
+@click.option("--gif", "gif", type=click.Path(dir_okay=False, path_type=str), default=None,
+              help="Write an animation of the run to this GIF file.")
+@click.option("--table/--no-table", default=True, show_default=True, help="Print the step table (text output).")
+def simulate(scene_file: str, as_json: bool, steps: int | None, gif: str | None, table: bool) -> None:
+    """Simulate SCENE (a scene JSON file, see docs/scenes.md) and print the outcome: why it
+    stopped, the steps, the indeterminate counts and the final pose (or --json)."""
+    from ..simulation.scene import load_scene
+    from ..simulation.simulate import simulate as run
+
+    scene = load_scene(scene_file)
+    result = run(scene, steps=steps)
+    if gif is not None:
+        try:
+            from ..plotting.animate import write_gif
+        except ImportError:
+            raise click.ClickException("--gif: plotting is not available") from None
+        write_gif(result, scene, gif)
+    if as_json:
+        click.echo(json.dumps(result.to_dict()))
+        return
+    if table:
+        click.echo(f"{'step':>4}  {'time':>8}  {'pose (x, y, theta)':<30} {'contacts':>8}  {'status':<19} resolution")
+        for s in result.steps:
+            click.echo(f"{s.index:>4}  {s.time:>8.4f}  {_vec(s.object_pose):<30} {len(s.contact_bodies):>8}  "
+                       f"{s.status.value:<19} {s.resolution or ''}")
+    click.echo(f"outcome: {result.outcome} ({result.message})")
+    click.echo(f"steps: {len(result.steps)}; indeterminate to first order: {result.indeterminate_steps}, "
+               f"settled to second order: {result.resolved_steps}")
+    click.echo(f"final pose: {_vec(result.final_pose)}")
+    if gif is not None:
+        click.echo(f"animation: {gif}")

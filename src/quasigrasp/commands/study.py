@@ -1,0 +1,28 @@
+"""``quasigrasp study``: the paper's simulation study on random convex polygons (Sec. IV-B)."""
+
+from __future__ import annotations
+
+import json
+
+import click
+
+__all__ = ["study"]
+
+
+@click.command("study")
+@click.option("--objects", "n_objects", type=click.IntRange(min=1), default=100, show_default=True,
+              help="Number of random polygons.")
+@click.option("--steps", "n_steps", type=click.IntRange(min=1), default=30, show_default=True,
+              help="Steps per run.")
+@click.option("--seed", type=click.IntRange(min=0), default=0, show_default=True)
+@click.option("--json", "as_json", is_flag=True, help="Print StudyResult.to_dict() as JSON.")
+@click.option("--quick", is_flag=True, help="The quick study of 'quasigrasp paper' (12 polygons x 20 steps).")
+def study(n_objects: int, n_steps: int, seed: int, as_json: bool, quick: bool) -> None:
+    """Manipulate random convex polygons with a palm and two fingers and count how often the
+    grasps met are first-order indeterminate (the paper: about 5%)."""
+    from ..simulation.study import format_study, run_study
+
+    if quick:
+        n_objects, n_steps = 12, 20
+    result = run_study(n_objects, n_steps, seed)
+    click.echo(json.dumps(result.to_dict()) if as_json else format_study(result))
