@@ -44,7 +44,7 @@ def test_random_scene_starts_from_a_clean_grasp() -> None:
 
 def test_summary_states_the_draw_and_the_paper() -> None:
     text = study_summary.__doc__ or ""
-    assert "12 polygons" in text
+    assert "8" in text and "level palm" in text
     from quasigrasp.simulation.study import format_study
 
     out = format_study(run_study(2, 3, seed=0))

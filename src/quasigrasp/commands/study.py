@@ -16,13 +16,15 @@ __all__ = ["study"]
               help="Steps per run.")
 @click.option("--seed", type=click.IntRange(min=0), default=0, show_default=True)
 @click.option("--json", "as_json", is_flag=True, help="Print StudyResult.to_dict() as JSON.")
-@click.option("--quick", is_flag=True, help="The quick study of 'quasigrasp paper' (12 polygons x 20 steps).")
-def study(n_objects: int, n_steps: int, seed: int, as_json: bool, quick: bool) -> None:
+@click.option("--tilt", "max_tilt", type=click.FloatRange(min=0.0, max=1.0), default=0.25, show_default=True,
+              help="Gravity tilted from the palm normal by U(-tilt, tilt) rad (0: a level palm).")
+@click.option("--quick", is_flag=True, help="A quick study (8 polygons x 20 steps).")
+def study(n_objects: int, n_steps: int, seed: int, as_json: bool, quick: bool, max_tilt: float) -> None:
     """Manipulate random convex polygons with a palm and two fingers and count how often the
     grasps met are first-order indeterminate (the paper: about 5%)."""
     from ..simulation.study import format_study, run_study
 
     if quick:
-        n_objects, n_steps = 12, 20
-    result = run_study(n_objects, n_steps, seed)
+        n_objects, n_steps = 8, 20
+    result = run_study(n_objects, n_steps, seed, max_tilt=max_tilt)
     click.echo(json.dumps(result.to_dict()) if as_json else format_study(result))

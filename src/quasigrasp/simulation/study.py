@@ -132,15 +132,15 @@ def _close(finger: Finger, elbow: float, world: ConvexPolygon, height: float, si
     return np.array([lo, height])
 
 
-def random_scene(rng: np.random.Generator, n_steps: int = 30, max_draws: int = 50) -> Scene:
+def random_scene(rng: np.random.Generator, n_steps: int = 30, max_draws: int = 50, max_tilt: float = 0.25) -> Scene:
     """One draw of the study (module docstring): a polygon grasped on the palm and a random
-    smooth joint trajectory."""
+    smooth joint trajectory; gravity tilted by ``U(-max_tilt, max_tilt)`` (0: a level palm)."""
     for _ in range(max_draws):
         polygon = random_convex_polygon(rng, int(rng.integers(4, 9)), radius=1.0, jitter=0.3)
         pose = _place(polygon, rng)
         if pose is None:
             continue
-        alpha = float(rng.uniform(-0.25, 0.25))
+        alpha = float(rng.uniform(-max_tilt, max_tilt))
         gravity = 9.81 * np.array([math.sin(alpha), -math.cos(alpha)])
         world = polygon.transformed(pose)
         top = float(world.vertices[:, 1].max())
@@ -190,6 +190,7 @@ class StudyResult:
     n_steps: int
     seed: int
     draw: str
+    max_tilt: float
     total_steps: int
     status_counts: dict[str, int]
     outcome_counts: dict[str, int]
@@ -211,8 +212,9 @@ class StudyResult:
         return d
 
 
-def run_study(n_objects: int = 100, n_steps: int = 30, seed: int = 0) -> StudyResult:
-    """Simulate ``n_objects`` random scenes (:func:`random_scene`) of ``n_steps`` steps each."""
+def run_study(n_objects: int = 100, n_steps: int = 30, seed: int = 0, max_tilt: float = 0.25) -> StudyResult:
+    """Simulate ``n_objects`` random scenes (:func:`random_scene`) of ``n_steps`` steps each;
+    ``max_tilt`` bounds the tilt of gravity from the palm normal (0: a level palm, as in Fig. 4)."""
     for name, value, low in (("n_objects", n_objects, 1), ("n_steps", n_steps, 1), ("seed", seed, 0)):
         if isinstance(value, bool) or not isinstance(value, int | np.integer) or value < low:
             raise GraspInputError(name, f"must be an integer >= {low}, got {value!r}")
@@ -223,7 +225,7 @@ def run_study(n_objects: int = 100, n_steps: int = 30, seed: int = 0) -> StudyRe
     resolutions: dict[str, int] = {}
     total = indeterminate = resolved = few = runs_ind = 0
     for _ in range(int(n_objects)):
-        scene = random_scene(rng, int(n_steps))
+        scene = random_scene(rng, int(n_steps), max_tilt=float(max_tilt))
         result = simulate(scene)
         outcomes[result.outcome] = outcomes.get(result.outcome, 0) + 1
         for key, count in result.status_counts().items():
@@ -236,8 +238,9 @@ def run_study(n_objects: int = 100, n_steps: int = 30, seed: int = 0) -> StudyRe
             if s.resolution is not None:
                 resolutions[s.resolution] = resolutions.get(s.resolution, 0) + 1
                 few += len(s.contact_bodies) < 3
-    return StudyResult(int(n_objects), int(n_steps), int(seed), DRAW, total, status, outcomes, indeterminate,
-                       resolved, resolutions, few, runs_ind, time.perf_counter() - start)
+    draw = DRAW.replace("U(-0.25, 0.25) rad", f"U(-{max_tilt:g}, {max_tilt:g}) rad" if max_tilt else "0 rad (level)")
+    return StudyResult(int(n_objects), int(n_steps), int(seed), draw, float(max_tilt), total, status, outcomes,
+                       indeterminate, resolved, resolutions, few, runs_ind, time.perf_counter() - start)
 
 
 def format_study(r: StudyResult) -> str:
@@ -267,7 +270,11 @@ def format_study(r: StudyResult) -> str:
 
 
 def study_summary(quick: bool = True) -> str:
-    """What ``quasigrasp paper`` prints for the study: quick (12 polygons x 20 steps, a few
-    seconds) or full (100 polygons x 30 steps)."""
-    r = run_study(12, 20, 0) if quick else run_study(100, 30, 0)
-    return format_study(r)
+    """What ``quasigrasp paper`` prints for the study, for two draws: gravity tilted by up to
+    0.25 rad from the palm normal, and a level palm (tilt 0, the Fig. 4 situation). Quick: 8
+    polygons x 20 steps each (about 10 s); full: 100 polygons x 30 steps each."""
+    n, steps = (8, 20) if quick else (100, 30)
+    parts = [format_study(run_study(n, steps, 0, max_tilt=0.25)),
+             format_study(run_study(n, steps, 0, max_tilt=0.0)).replace(
+                 "Simulation study (Section IV-B)", "Simulation study, level palm (tilt 0)")]
+    return "\n".join(parts)
