@@ -28,6 +28,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from .normalization import normalize_arrays
 from .tolerances import DEFAULT_TOLERANCES, Tolerances
 from .validation import GraspInputError, as_matrix, as_positive_number, as_vector
 
@@ -389,43 +390,30 @@ class Grasp:
         cached = self.__dict__.get("_normalized")
         if cached is not None:
             return cached
-        w = self.wrench_matrix
-        nf = 2 if self.n_q == 3 else 3  # force rows; the rest are moment rows
-        length = self._length_scale()
-        row_scale = np.concatenate([np.ones(nf), np.full(self.n_q - nf, 1.0 / length)])
-        wn = row_scale[:, None] * w
-        gs = row_scale * self.external_wrench
-        force = float(np.abs(gs).max())
-        force = force if force > 0.0 else 1.0
-        b = self.hand_normal_velocity
-        vel = float(np.abs(b).max())
-        vel = vel if vel > 0.0 else 1.0
-        result = NormalizedGrasp(wn, gs / force, b / vel, float(length), force, vel, row_scale)
+        n = normalize_arrays(self.wrench_matrix, self.external_wrench, self.hand_normal_velocity,
+                             length_scale=self._length_scale())
+        result = NormalizedGrasp(n.wrench_matrix[0], n.external_wrench[0], n.hand_normal_velocity[0],
+                                 float(n.length_scale[0]), float(n.force_scale[0]), float(n.velocity_scale[0]),
+                                 n.row_scale[0])
         object.__setattr__(self, "_normalized", result)
         return result
 
-    def _length_scale(self) -> float:
-        """The characteristic length L of the grasp (see :mod:`quasigrasp.tolerances`).
+    def _length_scale(self) -> float | None:
+        """The characteristic length L of a grasp given by contact points (None in matrix
+        form, whose L :func:`quasigrasp.normalization.normalize_arrays` derives from W).
 
-        With contact points: the largest distance of a contact (or the centre of mass) from
-        the reference point, so that moments that are pure roundoff (normals through the
-        reference point) stay negligible. In matrix form: max |moment entry| / max |force
-        entry|, moments below 1e-12 of the forces counting as none. 1 when there is no length.
+        The largest distance of a contact (or the centre of mass) from the reference point, so
+        that moments that are pure roundoff (normals through the reference point) stay
+        negligible; 1 when every contact is at the reference point.
         """
-        if self.points is not None:
-            ref = self.reference_point if self.reference_point is not None else np.zeros(self.dimension)
-            dists = [np.linalg.norm(self.points - ref, axis=1).max()]
-            if self.gravity is not None:
-                dists.append(float(np.linalg.norm(self.gravity.center_of_mass - ref)))
-            length = float(max(dists))
-            return length if length > 0.0 else 1.0
-        w = self.wrench_matrix
-        nf = 2 if self.n_q == 3 else 3
-        force_part = float(np.abs(w[:nf]).max())
-        moment_part = float(np.abs(w[nf:]).max())
-        if moment_part <= 1e-12 * force_part:
-            return 1.0
-        return moment_part / force_part
+        if self.points is None:
+            return None
+        ref = self.reference_point if self.reference_point is not None else np.zeros(self.dimension)
+        dists = [np.linalg.norm(self.points - ref, axis=1).max()]
+        if self.gravity is not None:
+            dists.append(float(np.linalg.norm(self.gravity.center_of_mass - ref)))
+        length = float(max(dists))
+        return length if length > 0.0 else 1.0
 
     def with_changes(self, **changes: Any) -> Grasp:
         """A copy with some matrices replaced (e.g. another external wrench)."""

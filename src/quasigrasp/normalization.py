@@ -1,0 +1,82 @@
+"""The normalisation of :mod:`quasigrasp.tolerances`, for one grasp or a whole batch.
+
+``L`` (length scale): given by the caller (from contact points, see
+:meth:`quasigrasp.grasp.Grasp.normalized`), or in matrix form
+``max|moment rows of W| / max|force rows of W|`` (1 when the moments are at most 1e-12 of
+the forces: no length); ``D = diag(1 on the force rows, 1/L on the moment rows)``;
+``F = max|D g|`` and ``V = max|b|`` (1 when zero). The normalised problem is
+``(D W, D g / F, b / V)``; twists map back as ``q_dot = V D q_dot_n``, intensities as
+``c = F c_n``.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+__all__ = ["NormalizedArrays", "normalize_arrays"]
+
+FloatArray = NDArray[np.float64]
+
+
+class NormalizedArrays(NamedTuple):
+    """The dimensionless problems of a batch (:class:`quasigrasp.grasp.NormalizedGrasp`, stacked).
+
+    ``wrench_matrix = D W``, ``external_wrench = D g / F``, ``hand_normal_velocity = b / V``
+    with ``D = diag(row_scale)`` (1 on the force rows, 1/L on the moment rows); twists map
+    back as ``q_dot = V D q_dot_n`` and intensities as ``c = F c_n``.
+    """
+
+    wrench_matrix: FloatArray  # (B, n_q, n_c)
+    external_wrench: FloatArray  # (B, n_q)
+    hand_normal_velocity: FloatArray  # (B, n_c)
+    length_scale: FloatArray  # (B,)  L
+    force_scale: FloatArray  # (B,)  F
+    velocity_scale: FloatArray  # (B,)  V
+    row_scale: FloatArray  # (B, n_q)  diagonal of D
+
+
+def normalize_arrays(
+    W: ArrayLike, g: ArrayLike | None = None, b: ArrayLike | None = None, *,
+    length_scale: ArrayLike | None = None,
+) -> NormalizedArrays:
+    """Normalise B grasps at once, with the formulas of ``Grasp.normalized()`` (matrix form).
+
+    ``L = max|moment rows of W| / max|force rows of W|`` (1 when the moments are at most
+    1e-12 of the forces: no length), ``F = max|D g|`` and ``V = max|b|`` (1 when zero).
+    ``length_scale`` (B,) overrides L, for grasps whose L comes from their contact points.
+    ``g`` and ``b`` default to zero. Accepts one grasp without the batch axis too.
+
+    >>> n = normalize_arrays([[[1.0, 0.0], [0.0, 1.0], [2.0, -4.0]]], [[0.0, -3.0, 1.0]], [[0.5, 0.0]])
+    >>> n.length_scale.tolist(), n.force_scale.tolist(), n.velocity_scale.tolist()
+    ([4.0], [3.0], [0.5])
+    >>> n.wrench_matrix[0, 2].tolist(), n.external_wrench[0].tolist()
+    ([0.5, -1.0], [0.0, -1.0, 0.08333333333333333])
+    """
+    w = np.asarray(W, dtype=np.float64)
+    if w.ndim == 2:
+        w = w[None]
+    if w.ndim != 3 or w.shape[1] not in (3, 6):
+        raise ValueError(f"W: expected (B, 3 or 6, n_c), got shape {np.shape(W)}")
+    nb, n_q, n_c = w.shape
+    gv = np.zeros((nb, n_q)) if g is None else np.asarray(g, dtype=np.float64).reshape(nb, n_q)
+    bv = np.zeros((nb, n_c)) if b is None else np.asarray(b, dtype=np.float64).reshape(nb, n_c)
+    nf = 2 if n_q == 3 else 3
+    force_part = np.abs(w[:, :nf]).max(axis=(1, 2))
+    moment_part = np.abs(w[:, nf:]).max(axis=(1, 2))
+    if length_scale is None:
+        with np.errstate(divide="ignore", invalid="ignore"):
+            length = np.where(moment_part <= 1e-12 * force_part, 1.0, moment_part / force_part)
+    else:
+        length = np.broadcast_to(np.asarray(length_scale, dtype=np.float64), (nb,)).copy()
+    row_scale = np.ones((nb, n_q))
+    row_scale[:, nf:] = 1.0 / length[:, None]
+    wn = row_scale[:, :, None] * w
+    gs = row_scale * gv
+    force = np.abs(gs).max(axis=1)
+    force = np.where(force > 0.0, force, 1.0)
+    vel = np.abs(bv).max(axis=1) if n_c else np.ones(nb)
+    vel = np.where(vel > 0.0, vel, 1.0)
+    return NormalizedArrays(wn, gs / force[:, None], bv / vel[:, None], length, force, vel, row_scale)
