@@ -352,26 +352,48 @@ def _least_norm_on_face(a_eq: FloatArray, b_eq: FloatArray, a_in: FloatArray, b_
 def _motion_one(w: FloatArray, g: FloatArray, b: FloatArray, rdiag: FloatArray, tol_rank: float,
                 tol_feas: float, tol_pos: float, tol_opt: float, ws: tuple[Any, ...],
                 x_out: FloatArray, x_lp: FloatArray, c_out: FloatArray, maint: BoolArray) -> int:
-    """Velocity formulation (13), (3') of one normalised grasp and its status (see velocity.py)."""
+    """Velocity formulation (13), (3') of one normalised grasp and its status (see velocity.py).
+
+    Solved through its dual, the force formulation (15), (5), (6): ``min -b^T c  s.t.
+    W c = -g, c >= 0`` has n_q rows instead of n_c (the paper's own choice, and the reason its
+    time grows linearly in n_c); q_dot is minus the row duals (``-b = W^T y + z``, ``z >= 0``
+    gives ``W^T (-y) >= b``). Force formulation infeasible: the velocity formulation is
+    unbounded (unstable) unless (3') itself is infeasible, which the Farkas LP
+    ``max b^T c  s.t.  W c = 0, 0 <= c <= 1`` decides; force formulation unbounded: (3') is
+    infeasible. The reference :func:`~quasigrasp.motion.velocity.predict_motion` solves the
+    velocity formulation itself, so the tests compare two formulations.
+    """
     n_q, n_c = w.shape
     a = np.empty((n_c, n_q))
     for i in range(n_c):
         for k in range(n_q):
             a[i, k] = w[k, i]
-    cost = -g
-    ru = np.full(n_c, np.inf)
-    cl = np.full(n_q, -np.inf)
-    cu = np.full(n_q, np.inf)
-    x = np.empty(n_q)
-    yr = np.empty(n_c)
-    z = np.empty(n_q)
-    st = _solve(cost, a, b, ru, cl, cu, x, yr, z, ws)
-    if st == INFEASIBLE:
-        return 3
+    cost = -b
+    rhs = -g
+    cl = np.zeros(n_c)
+    cu = np.full(n_c, np.inf)
+    c_lp = np.empty(n_c)
+    y_rows = np.empty(n_q)
+    z_cols = np.empty(n_c)
+    st = _solve(cost, w, rhs, rhs, cl, cu, c_lp, y_rows, z_cols, ws)
     if st == UNBOUNDED:
-        return 2
+        return 3
+    if st == INFEASIBLE:
+        zero = np.zeros(n_q)
+        ones = np.ones(n_c)
+        st2 = _solve(cost, w, zero, zero, cl, ones, c_lp, y_rows, z_cols, ws)
+        if st2 != OPTIMAL:
+            return 9
+        crush = 0.0
+        for i in range(n_c):
+            crush += b[i] * c_lp[i]
+        return 3 if crush > tol_pos else 2
     if st != OPTIMAL:
         return 9
+    x = np.empty(n_q)
+    for k in range(n_q):
+        x[k] = -y_rows[k]
+    yr = c_lp
     tight = np.empty(n_c, dtype=np.bool_)
     pos = np.empty(n_c, dtype=np.bool_)
     n_t = 0
@@ -481,10 +503,65 @@ def _motion_one(w: FloatArray, g: FloatArray, b: FloatArray, rdiag: FloatArray, 
 
 
 @njit
-def _form_closure_one(w: FloatArray, tol_rank: float, tol_pos: float, ws: tuple[Any, ...]
-                      ) -> tuple[int, bool, float]:
-    """LP (25)–(28) with the box -1 <= c <= 1, and the rank check; (status, closed, measure)."""
+def _squeezable(w: FloatArray, tol_pos: float, ws: tuple[Any, ...], support: BoolArray) -> int:
+    """The contacts some c >= 0 with ``W c = 0`` makes positive (the largest support), into
+    ``support``; the status (0 optimal, else trouble).
+
+    The reference (:func:`quasigrasp.closure.squeezable_contacts`) solves one LP with n_q + n_c
+    rows; here a sequence of LPs with only the n_q rows ``W c = 0`` does it: maximise the sum
+    of the intensities not yet known to be squeezable, ``0 <= c <= 1``; every positive one is
+    added; stop when that maximum is 0. Each round adds at least one contact, and typically
+    one or two rounds suffice, each far cheaper than the big LP.
+    """
     n_q, n_c = w.shape
+    for j in range(n_c):
+        support[j] = False
+    zero = np.zeros(n_q)
+    lo = np.zeros(n_c)
+    hi = np.ones(n_c)
+    cost = np.empty(n_c)
+    x = np.empty(n_c)
+    y = np.empty(n_q)
+    z = np.empty(n_c)
+    wc = np.ascontiguousarray(w)
+    for _ in range(n_c + 1):
+        remaining = 0
+        for j in range(n_c):
+            cost[j] = 0.0 if support[j] else -1.0
+            remaining += 0 if support[j] else 1
+        if remaining == 0:
+            return OPTIMAL
+        st = _solve(cost, wc, zero, zero, lo, hi, x, y, z, ws)
+        if st != OPTIMAL:
+            return st
+        added = 0
+        for j in range(n_c):
+            if not support[j] and x[j] > tol_pos:
+                support[j] = True
+                added += 1
+        if added == 0:
+            return OPTIMAL
+    return OPTIMAL
+
+
+@njit
+def _form_closure_one(w: FloatArray, tol_rank: float, tol_pos: float, ws: tuple[Any, ...],
+                      support: BoolArray) -> tuple[int, bool, float]:
+    """LP (25)–(28) with the box -1 <= c <= 1, and the rank check; (status, closed, measure).
+
+    Form closure needs every contact squeezable (some null vector positive on it, hence one
+    positive on all) and rank n_q; the cheap :func:`_squeezable` and the rank rule most grasps
+    out, and the LP (25)–(28) itself (n_q + n_c rows) runs only for the others, to give d.
+    """
+    n_q, n_c = w.shape
+    st = _squeezable(w, tol_pos, ws, support)
+    if st != OPTIMAL:
+        return st, False, np.nan
+    if _rank(np.ascontiguousarray(w), tol_rank) < n_q:
+        return OPTIMAL, False, 0.0
+    for j in range(n_c):
+        if not support[j]:
+            return OPTIMAL, False, 0.0
     rows = n_q + n_c
     nv = n_c + 1
     a = np.zeros((rows, nv))
@@ -510,7 +587,7 @@ def _form_closure_one(w: FloatArray, tol_rank: float, tol_pos: float, ws: tuple[
     if st != OPTIMAL:
         return st, False, np.nan
     d = max(0.0, x[n_c])
-    closed = _rank(np.ascontiguousarray(w), tol_rank) == n_q and d > tol_pos
+    closed = d > tol_pos
     return st, closed, d if closed else 0.0
 
 
@@ -522,7 +599,8 @@ def _strong_force_one(w: FloatArray, g: FloatArray, force_scale: float, tol_rank
     As strong_force.py: the LP (37) takes c_row in the units of the grasp (``F c_row``).
     """
     n_q, n_c = w.shape
-    st, closed, _ = _form_closure_one(w, tol_rank, tol_pos, ws)
+    support = np.empty(n_c, dtype=np.bool_)  # filled by _form_closure_one: the squeezable contacts
+    st, closed, _ = _form_closure_one(w, tol_rank, tol_pos, ws, support)
     if st != OPTIMAL:
         return 9, False, np.nan
     # c_row = -pinv(W) g (numpy's pinv: singular values above 1e-15 sigma_max)
@@ -543,33 +621,10 @@ def _strong_force_one(w: FloatArray, g: FloatArray, force_scale: float, tol_rank
             v += w[k, j] * c_row[j]
         residual = max(residual, abs(v))
     in_eq = residual <= max(tol_feas, 1e-7)
-    # squeezable contacts: max 1^T t, W c = 0, c - t >= 0, 0 <= t <= 1, c >= 0
-    rows = n_q + n_c
-    nv = 2 * n_c
-    a = np.zeros((rows, nv))
-    for k in range(n_q):
-        for j in range(n_c):
-            a[k, j] = w[k, j]
-    rl = np.zeros(rows)
-    ru = np.zeros(rows)
-    cost = np.zeros(nv)
-    cl = np.zeros(nv)
-    cu = np.full(nv, np.inf)
-    for j in range(n_c):
-        a[n_q + j, j] = 1.0
-        a[n_q + j, n_c + j] = -1.0
-        ru[n_q + j] = np.inf
-        cost[n_c + j] = -1.0
-        cu[n_c + j] = 1.0
-    x = np.empty(nv)
-    y = np.empty(rows)
-    z = np.empty(nv)
-    if _solve(cost, a, rl, ru, cl, cu, x, y, z, ws) != OPTIMAL:
-        return 9, False, np.nan
     any_squeeze = False
     covered = True
     for j in range(n_c):
-        sq = x[n_c + j] > 0.5
+        sq = support[j]
         any_squeeze = any_squeeze or sq
         if c_row[j] < -tol_pos and not sq:
             covered = False
@@ -628,8 +683,9 @@ def _build(stamp: int) -> tuple[Any, Any, Any]:
         nb, n_q, n_c = w.shape
         for ch in prange(nchunks):
             ws = _workspace(n_c + n_q + 1, 2 * n_c + n_q + 1)
+            support = np.empty(n_c, dtype=np.bool_)
             for i in range(ch, nb, nchunks):
-                st, cl, d = _form_closure_one(w[i], tols[0], tols[2], ws)
+                st, cl, d = _form_closure_one(w[i], tols[0], tols[2], ws, support)
                 status[i] = 0 if st == OPTIMAL else 9
                 closed[i] = cl
                 measure[i] = d
