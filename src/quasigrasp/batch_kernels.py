@@ -503,7 +503,7 @@ def _motion_one(w: FloatArray, g: FloatArray, b: FloatArray, rdiag: FloatArray, 
 
 
 @njit
-def _squeezable(w: FloatArray, tol_pos: float, ws: tuple[Any, ...], support: BoolArray) -> int:
+def _squeezable(w: FloatArray, tol_pos: float, ws: tuple[Any, ...], support: BoolArray, max_rounds: int) -> int:
     """The contacts some c >= 0 with ``W c = 0`` makes positive (the largest support), into
     ``support``; the status (0 optimal, else trouble).
 
@@ -511,7 +511,8 @@ def _squeezable(w: FloatArray, tol_pos: float, ws: tuple[Any, ...], support: Boo
     rows; here a sequence of LPs with only the n_q rows ``W c = 0`` does it: maximise the sum
     of the intensities not yet known to be squeezable, ``0 <= c <= 1``; every positive one is
     added; stop when that maximum is 0. Each round adds at least one contact, and typically
-    one or two rounds suffice, each far cheaper than the big LP.
+    one or two rounds suffice, each far cheaper than the big LP. With ``max_rounds`` the
+    support may be incomplete (a quick test: nothing found means no contact is squeezable).
     """
     n_q, n_c = w.shape
     for j in range(n_c):
@@ -524,7 +525,7 @@ def _squeezable(w: FloatArray, tol_pos: float, ws: tuple[Any, ...], support: Boo
     y = np.empty(n_q)
     z = np.empty(n_c)
     wc = np.ascontiguousarray(w)
-    for _ in range(n_c + 1):
+    for _ in range(min(max_rounds, n_c + 1)):
         remaining = 0
         for j in range(n_c):
             cost[j] = 0.0 if support[j] else -1.0
@@ -546,47 +547,53 @@ def _squeezable(w: FloatArray, tol_pos: float, ws: tuple[Any, ...], support: Boo
 
 @njit
 def _form_closure_one(w: FloatArray, tol_rank: float, tol_pos: float, ws: tuple[Any, ...],
-                      support: BoolArray) -> tuple[int, bool, float]:
+                      support: BoolArray, complete: bool) -> tuple[int, bool, float]:
     """LP (25)–(28) with the box -1 <= c <= 1, and the rank check; (status, closed, measure).
 
     Form closure needs every contact squeezable (some null vector positive on it, hence one
-    positive on all) and rank n_q; the cheap :func:`_squeezable` and the rank rule most grasps
-    out, and the LP (25)–(28) itself (n_q + n_c rows) runs only for the others, to give d.
+    positive on all) and rank n_q. ``complete``: also find the whole squeezable support
+    (strong force closure needs it) and skip the measure LP when it is not every contact.
     """
     n_q, n_c = w.shape
-    st = _squeezable(w, tol_pos, ws, support)
-    if st != OPTIMAL:
-        return st, False, np.nan
+    if complete:
+        st = _squeezable(w, tol_pos, ws, support, n_c + 1)
+        if st != OPTIMAL:
+            return st, False, np.nan
     if _rank(np.ascontiguousarray(w), tol_rank) < n_q:
         return OPTIMAL, False, 0.0
-    for j in range(n_c):
-        if not support[j]:
-            return OPTIMAL, False, 0.0
-    rows = n_q + n_c
+    if complete:
+        for j in range(n_c):
+            if not support[j]:
+                return OPTIMAL, False, 0.0
+    # The LP (25)-(28) with the box has n_q + n_c rows. With c = (r 1 + v) / (1 + r) it is
+    # the same as  max r  s.t.  W v + (W 1) r = 0,  0 <= v <= 1,  r >= 0  (n_q rows only):
+    # c_i >= r / (1 + r) = d and c_i <= 1 exactly when v is in the box, and d = r / (1 + r)
+    # grows with r; W 1 = 0 (r unbounded) is d = 1. The reference solves the LP as printed.
     nv = n_c + 1
-    a = np.zeros((rows, nv))
-    rl = np.zeros(rows)
-    ru = np.zeros(rows)
+    a = np.empty((n_q, nv))
     for i in range(n_q):
+        s = 0.0
         for j in range(n_c):
             a[i, j] = w[i, j]
-    for j in range(n_c):
-        a[n_q + j, j] = 1.0
-        a[n_q + j, n_c] = -1.0
-        ru[n_q + j] = np.inf
+            s += w[i, j]
+        a[i, n_c] = s
+    zero = np.zeros(n_q)
     cost = np.zeros(nv)
     cost[n_c] = -1.0
-    cl = np.full(nv, -1.0)
-    cu = np.full(nv, 1.0)
-    cl[n_c] = 0.0
+    cl = np.zeros(nv)
+    cu = np.ones(nv)
     cu[n_c] = np.inf
     x = np.empty(nv)
-    y = np.empty(rows)
+    y = np.empty(n_q)
     z = np.empty(nv)
-    st = _solve(cost, a, rl, ru, cl, cu, x, y, z, ws)
-    if st != OPTIMAL:
+    st = _solve(cost, a, zero, zero, cl, cu, x, y, z, ws)
+    if st == UNBOUNDED:
+        d = 1.0
+    elif st != OPTIMAL:
         return st, False, np.nan
-    d = max(0.0, x[n_c])
+    else:
+        r = max(0.0, x[n_c])
+        d = r / (1.0 + r)
     closed = d > tol_pos
     return st, closed, d if closed else 0.0
 
@@ -600,7 +607,7 @@ def _strong_force_one(w: FloatArray, g: FloatArray, force_scale: float, tol_rank
     """
     n_q, n_c = w.shape
     support = np.empty(n_c, dtype=np.bool_)  # filled by _form_closure_one: the squeezable contacts
-    st, closed, _ = _form_closure_one(w, tol_rank, tol_pos, ws, support)
+    st, closed, _ = _form_closure_one(w, tol_rank, tol_pos, ws, support, True)
     if st != OPTIMAL:
         return 9, False, np.nan
     # c_row = -pinv(W) g (numpy's pinv: singular values above 1e-15 sigma_max)
@@ -685,7 +692,7 @@ def _build(stamp: int) -> tuple[Any, Any, Any]:
             ws = _workspace(n_c + n_q + 1, 2 * n_c + n_q + 1)
             support = np.empty(n_c, dtype=np.bool_)
             for i in range(ch, nb, nchunks):
-                st, cl, d = _form_closure_one(w[i], tols[0], tols[2], ws, support)
+                st, cl, d = _form_closure_one(w[i], tols[0], tols[2], ws, support, False)
                 status[i] = 0 if st == OPTIMAL else 9
                 closed[i] = cl
                 measure[i] = d
