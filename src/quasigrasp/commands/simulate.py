@@ -49,6 +49,9 @@ def simulate(scene_file: str, as_json: bool, steps: int | None, gif: str | None,
     click.echo(f"outcome: {result.outcome} ({result.message})")
     click.echo(f"steps: {len(result.steps)}; indeterminate to first order: {result.indeterminate_steps}, "
                f"settled to second order: {result.resolved_steps}")
+    if result.ambiguous_contacts:
+        click.echo(f"ambiguous vertex-vertex contacts met: {result.ambiguous_contacts} "
+                   "(given the bisector of their normal cone)")
     click.echo(f"final pose: {_vec(result.final_pose)}")
     if gif is not None:
         click.echo(f"animation: {gif}")

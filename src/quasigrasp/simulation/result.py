@@ -83,6 +83,7 @@ class SimulationResult:
     indeterminate_steps: int = 0
     resolved_steps: int = 0
     scene: Any = field(default=None, repr=False, compare=False)
+    ambiguous_contacts: int = 0  # vertex-vertex contacts met, given the bisector of their normal cone
 
     @property
     def final_pose(self) -> FloatArray:
@@ -101,6 +102,7 @@ class SimulationResult:
             "n_steps": len(self.steps),
             "indeterminate_steps": self.indeterminate_steps,
             "resolved_steps": self.resolved_steps,
+            "ambiguous_contacts": self.ambiguous_contacts,
             "status_counts": self.status_counts(),
             "final_pose": np.asarray(self.final_pose).tolist(),
             "steps": [s.to_dict() for s in self.steps],

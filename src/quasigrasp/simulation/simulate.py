@@ -102,6 +102,7 @@ class _Simulator:
         self.size = float(np.max(np.linalg.norm(scene.polygon.vertices, axis=1)))
         self.higher_order_unstable = higher_order_unstable
         self._n_active = 0
+        self.ambiguous = 0  # vertex-vertex contacts given the bisector of their normal cone
 
     # ------------------------------------------------------------------ one state
     def gravity(self, q: FloatArray) -> Gravity:
@@ -115,6 +116,7 @@ class _Simulator:
         if any(c.penetrating for c in found):
             worst = min(c.contact.gap for c in found)
             return _Analysis(list(found), None, f"penetration {-worst:.3g} beyond the tolerance", "error")
+        self.ambiguous += sum(1 for c in found if c.ambiguous or c.normal is None)
         contacts = resolve_ambiguous(found)
         if contacts is None:
             return _Analysis(list(found), None, "interlocked corners: a vertex-vertex contact has no normal", "error")
@@ -253,7 +255,8 @@ class _Simulator:
             t, q = stepped
             if scene.end_time - t < 1e-9 * max(1.0, scene.end_time - scene.start_time):
                 t = scene.end_time
-        return SimulationResult(tuple(steps), outcome, message, indeterminate, resolved, scene=scene)
+        return SimulationResult(tuple(steps), outcome, message, indeterminate, resolved, scene=scene,
+                                ambiguous_contacts=self.ambiguous)
 
 
 def simulate(
