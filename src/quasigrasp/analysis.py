@@ -22,7 +22,7 @@ from .closure import (
     form_closure,
     strong_force_closure,
 )
-from .grasp import Grasp
+from .grasp import Grasp, as_grasp
 from .motion import MotionResult, predict_motion
 from .motion.forces import ForceAnalysis, force_indeterminacy
 from .motion.sensitivity import Sensitivity, motion_sensitivity
@@ -80,6 +80,7 @@ def analyze(
     """Run every analysis on ``grasp``: form closure (25–28), strong force closure (37–39),
     the velocity/force formulations (13, 3', 15, 5, 6) with Theorems 2–5, force
     indeterminacy (Section IV-A) and sensitivities (14), (16)."""
+    grasp = as_grasp(grasp)
     form = form_closure(grasp, normalization, engine)
     strong = strong_force_closure(grasp, normalization, engine, form=form)
     motion = predict_motion(grasp, engine, tie_break)

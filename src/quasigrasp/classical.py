@@ -67,7 +67,7 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.optimize import nnls
 
-from .grasp import Grasp, null_space, numerical_rank
+from .grasp import Grasp, as_grasp, null_space, numerical_rank
 from .lp import LinearProgram, LPStatus, solve
 from .motion.velocity import MotionStatus
 from .tolerances import DEFAULT_TOLERANCES, Tolerances
@@ -466,6 +466,7 @@ def classical_motion(
     >>> classical_motion(corner, variant="square").solutions[0].contact_modes
     ('maintained', 'maintained', 'maintained')
     """
+    grasp = as_grasp(grasp)
     tol = grasp.tolerances
     ng = grasp.normalized()
     w, g, b = ng.wrench_matrix, ng.external_wrench, ng.hand_normal_velocity

@@ -32,7 +32,7 @@ from .normalization import normalize_arrays
 from .tolerances import DEFAULT_TOLERANCES, Tolerances
 from .validation import GraspInputError, as_matrix, as_positive_number, as_vector
 
-__all__ = ["Grasp", "Gravity", "NormalizedGrasp", "null_space", "numerical_rank"]
+__all__ = ["Grasp", "Gravity", "NormalizedGrasp", "as_grasp", "null_space", "numerical_rank"]
 
 FloatArray = NDArray[np.float64]
 
@@ -453,3 +453,18 @@ class Grasp:
             normal_jacobian=nj,
             hand=None,
         )
+
+
+def as_grasp(value: Any, field: str = "grasp") -> Grasp:
+    """``value`` as a :class:`Grasp`: a Grasp, or its file dictionary; else GraspInputError.
+
+    >>> as_grasp("grasp.json")
+    Traceback (most recent call last):
+    ...
+    quasigrasp.validation.GraspInputError: grasp: expected a quasigrasp.Grasp (or its dictionary), got str
+    """
+    if isinstance(value, Grasp):
+        return value
+    if isinstance(value, dict):
+        return Grasp.from_dict(value)
+    raise GraspInputError(field, f"expected a quasigrasp.Grasp (or its dictionary), got {type(value).__name__}")

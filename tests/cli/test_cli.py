@@ -142,3 +142,15 @@ def test_console_script_json_is_clean_stdout(tmp_path: Path) -> None:
     proc = subprocess.run([sys.executable, "-m", "quasigrasp", "analyze", bad], capture_output=True, text=True,
                           check=False)
     assert proc.returncode == 2 and "Traceback" not in proc.stderr and proc.stderr.count("\n") == 1
+
+
+@pytest.mark.parametrize("name", ["form_closure", "strong_force_closure", "predict_motion", "classical_motion",
+                                  "analyze"])
+def test_api_rejects_non_grasps_naming_the_argument(name: str) -> None:
+    import quasigrasp as qg
+
+    with pytest.raises(qg.GraspInputError, match=r"^grasp: expected a quasigrasp.Grasp"):
+        getattr(qg, name)("grasp.json")
+    # a grasp file's dictionary is accepted
+    d = dict(GOOD)
+    assert getattr(qg, name)(d) is not None

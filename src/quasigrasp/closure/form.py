@@ -20,7 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..grasp import Grasp, null_space, numerical_rank
+from ..grasp import Grasp, as_grasp, null_space, numerical_rank
 from ..lp import LinearProgram, LPStatus, solve
 from ..validation import GraspInputError, as_matrix, as_vector
 
@@ -157,6 +157,7 @@ def form_closure(
     >>> r.form_closure, round(r.measure, 3)
     (True, 0.298)
     """
+    grasp = as_grasp(grasp)
     tol = grasp.tolerances
     ng = grasp.normalized()
     w = ng.wrench_matrix

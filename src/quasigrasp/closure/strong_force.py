@@ -26,7 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..grasp import Grasp
+from ..grasp import Grasp, as_grasp
 from ..lp import LinearProgram, LPStatus, solve
 from ..validation import GraspInputError
 from .form import FormClosureResult, Normalization, form_closure
@@ -203,6 +203,7 @@ def strong_force_closure(
     >>> r.strong_force_closure, round(r.objective, 6), r.null_intensities.round(6).tolist()
     (True, 2.0, [0.0, 0.7, 0.3, 1.0])
     """
+    grasp = as_grasp(grasp)
     tol = grasp.tolerances
     ng = grasp.normalized()
     w = ng.wrench_matrix

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..grasp import Grasp, numerical_rank
+from ..grasp import Grasp, as_grasp, numerical_rank
 from ..lp import LinearProgram, LPStatus, solve
 from ..validation import GraspInputError, as_vector
 from .velocity import MotionResult, MotionStatus
@@ -78,6 +78,7 @@ def force_indeterminacy(grasp: Grasp, motion: MotionResult, engine: str = "highs
     """
     if motion.status in (MotionStatus.UNSTABLE, MotionStatus.INFEASIBLE) or motion.contact_forces is None:
         return ForceAnalysis(None, None, None, 0, "no equilibrium intensities: " + motion.status.value)
+    grasp = as_grasp(grasp)
     tol = grasp.tolerances
     ng = grasp.normalized()
     w, g, b = ng.wrench_matrix, ng.external_wrench, ng.hand_normal_velocity
@@ -158,6 +159,7 @@ def intensities_from_torques(
     >>> intensities_from_torques(g, [2.0, float("nan")]).contact_forces.round(9).tolist()
     [2.0, 2.0]
     """
+    grasp = as_grasp(grasp)
     jn = grasp.normal_jacobian
     if jn is None:
         raise GraspInputError("hand", "eq (40) needs the hand's normal Jacobian J_n")

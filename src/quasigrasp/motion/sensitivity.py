@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from ..grasp import Grasp, numerical_rank
+from ..grasp import Grasp, as_grasp, numerical_rank
 from .velocity import MotionResult, MotionStatus
 
 __all__ = ["Sensitivity", "motion_sensitivity"]
@@ -67,6 +67,7 @@ def motion_sensitivity(grasp: Grasp, motion: MotionResult) -> Sensitivity:
     >>> s.square, bool(np.allclose(s.force_per_external_wrench, -np.linalg.inv(g.wrench_matrix)))
     (True, True)
     """
+    grasp = as_grasp(grasp)
     w = grasp.wrench_matrix
     n_q, n_c = w.shape
     rtol = grasp.tolerances.rank

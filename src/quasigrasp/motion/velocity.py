@@ -27,7 +27,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
-from ..grasp import Grasp, null_space, numerical_rank
+from ..grasp import Grasp, as_grasp, null_space, numerical_rank
 from ..lp import LinearProgram, LPStatus, solve
 from .least_norm import least_norm_on_face
 
@@ -214,6 +214,7 @@ def predict_motion(grasp: Grasp, engine: str = "highs", tie_break: str = "auto")
     """
     if tie_break not in ("auto", "kinetic_energy", "norm", "lp"):
         raise ValueError(f"tie_break: expected auto, kinetic_energy, norm or lp, got {tie_break!r}")
+    grasp = as_grasp(grasp)
     tol = grasp.tolerances
     ng = grasp.normalized()
     w, g, b = ng.wrench_matrix, ng.external_wrench, ng.hand_normal_velocity
