@@ -22,7 +22,7 @@ from .analysis import analyze
 from .io import grasp_from_dict
 from .validation import GraspInputError
 
-__all__ = ["analyze_records", "read_json_lines"]
+__all__ = ["analyze_records", "analyze_records_fast", "read_json_lines"]
 
 
 def read_json_lines(stream: TextIO) -> Iterator[tuple[int, Any]]:
@@ -66,3 +66,70 @@ def analyze_records(records: Iterable[Any], engine: str = "highs", sections: tup
             result = {k: v for k, v in result.items() if k in sections or k in ("n_q", "n_c")}
         out.update(result)
         yield out
+
+
+def analyze_records_fast(records: Iterable[Any], sections: tuple[str, ...] = ()) -> list[dict]:
+    """The SPEC's core keys for every record, through the compiled batch kernels.
+
+    Records are parsed (bad ones become ``ok: false`` records), grouped by shape (n_q, n_c)
+    and analysed one group per call of :func:`~quasigrasp.batch_kernels.predict_motion_batch`,
+    :func:`~quasigrasp.batch_kernels.form_closure_batch` and
+    :func:`~quasigrasp.batch_kernels.strong_force_closure_batch`, each grasp normalised exactly
+    as :meth:`~quasigrasp.grasp.Grasp.normalized` does. Indeterminate grasps that know their
+    inertia are re-run through :func:`~quasigrasp.predict_motion` for the least kinetic energy
+    tie-break. Each result: ``form_closure`` (form_closure, measure), ``strong_force_closure``
+    (strong_force_closure, objective), ``closure`` and ``motion`` (status, object_velocity,
+    contact_forces, contact_modes), in input order.
+    """
+    from . import batch_kernels as bk
+    from .motion import predict_motion
+
+    out: list[dict | None] = []
+    groups: dict[tuple[int, int], list[tuple[int, Any]]] = {}
+    for index, record in enumerate(records):
+        if isinstance(record, GraspInputError):
+            out.append({"index": index, "ok": False, "error": str(record)})
+            continue
+        try:
+            grasp = grasp_from_dict(record)
+        except GraspInputError as exc:
+            out.append({"index": index, "ok": False, "error": str(exc)})
+            continue
+        out.append(None)
+        groups.setdefault((grasp.n_q, grasp.n_c), []).append((index, grasp))
+    for items in groups.values():
+        grasps = [g for _, g in items]
+        w = np.stack([g.wrench_matrix for g in grasps])
+        gx = np.stack([g.external_wrench for g in grasps])
+        b = np.stack([g.hand_normal_velocity for g in grasps])
+        length = np.array([g.normalized().length_scale for g in grasps])
+        motion = bk.predict_motion_batch(w, gx, b, length_scale=length)
+        fc, d = bk.form_closure_batch(w, length_scale=length)
+        sfc, objective = bk.strong_force_closure_batch(w, gx, length_scale=length)
+        names = motion.status_names()
+        for k, (index, grasp) in enumerate(items):
+            status = names[k]
+            q = motion.object_velocity[k]
+            c = motion.contact_forces[k]
+            modes = ["maintained" if m else "breaking" for m in motion.maintained[k]]
+            ok_motion = status in ("first_order_stable", "indeterminate")
+            if status == "indeterminate" and grasp.mass_matrix is not None:
+                ref = predict_motion(grasp)
+                q, c, modes = ref.object_velocity, ref.contact_forces, list(ref.contact_modes or ())
+            result = {
+                "index": index, "ok": True, "n_q": grasp.n_q, "n_c": grasp.n_c,
+                "form_closure": {"form_closure": bool(fc[k]), "measure": float(d[k])},
+                "strong_force_closure": {"strong_force_closure": bool(sfc[k]),
+                                         "objective": None if not np.isfinite(objective[k]) else float(objective[k])},
+                "closure": "form" if fc[k] else ("strong_force" if sfc[k] else "force"),
+                "motion": {"status": status,
+                           "object_velocity": np.asarray(q).tolist() if ok_motion else None,
+                           "contact_forces": np.asarray(c).tolist() if ok_motion else None,
+                           "contact_modes": modes if ok_motion else None},
+                "engine": "fast",
+            }
+            if sections:
+                result = {key: v for key, v in result.items()
+                          if key in sections or key in ("index", "ok", "n_q", "n_c", "engine")}
+            out[index] = result
+    return [r for r in out if r is not None]

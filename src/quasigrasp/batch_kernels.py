@@ -808,7 +808,7 @@ def _reference_motion(w: FloatArray, g: FloatArray, b: FloatArray, tol: Toleranc
 
 def predict_motion_batch(
     W: ArrayLike, g: ArrayLike, b: ArrayLike | None = None, *, engine: str = "fast",
-    tolerances: Tolerances = DEFAULT_TOLERANCES,
+    tolerances: Tolerances = DEFAULT_TOLERANCES, length_scale: ArrayLike | None = None,
 ) -> MotionBatch:
     """Motion prediction (13), (3'), (15), (5), (6) for B grasps of one shape.
 
@@ -818,10 +818,12 @@ def predict_motion_batch(
     as there, independent of the order of the contacts); ``engine="fast"`` runs the compiled
     pipeline, ``engine="highs"`` the reference function grasp by grasp (for comparison).
     Without mass matrices the indeterminate tie-break is the least Euclidean norm.
+    ``length_scale`` (B,) gives each grasp's characteristic length L (as
+    ``Grasp.normalized()`` takes it from contact points); default: from W (matrix form).
     """
     w, gv, bv = _check(W, g, b, True, True)
     nb, n_q, n_c = w.shape
-    norm = normalize_arrays(w, gv, bv)
+    norm = normalize_arrays(w, gv, bv, length_scale=length_scale)
     status = np.full(nb, NUMERICAL_TROUBLE, dtype=np.int8)
     x = np.full((nb, n_q), np.nan)
     x_lp = np.full((nb, n_q), np.nan)
@@ -868,8 +870,8 @@ def _subset(norm: NormalizedArrays, mask: BoolArray) -> NormalizedArrays:
     return NormalizedArrays(*(a[mask] for a in norm))
 
 
-def form_closure_batch(W: ArrayLike, *, tolerances: Tolerances = DEFAULT_TOLERANCES
-                       ) -> tuple[BoolArray, FloatArray]:
+def form_closure_batch(W: ArrayLike, *, tolerances: Tolerances = DEFAULT_TOLERANCES,
+                       length_scale: ArrayLike | None = None) -> tuple[BoolArray, FloatArray]:
     """Form closure (25)–(28), default box -1 <= c <= 1, for B grasps: ``(form_closure, d)``.
 
     As :func:`quasigrasp.closure.form.form_closure`: closure iff the normalised W has full
@@ -885,7 +887,7 @@ def form_closure_batch(W: ArrayLike, *, tolerances: Tolerances = DEFAULT_TOLERAN
     """
     w, _, _ = _check(W, None, None, False, False)
     nb, n_q, _ = w.shape
-    norm = normalize_arrays(w)
+    norm = normalize_arrays(w, length_scale=length_scale)
     status = np.full(nb, NUMERICAL_TROUBLE, dtype=np.int8)
     closed = np.zeros(nb, dtype=np.bool_)
     measure = np.full(nb, np.nan)
@@ -901,8 +903,8 @@ def form_closure_batch(W: ArrayLike, *, tolerances: Tolerances = DEFAULT_TOLERAN
     return closed, measure
 
 
-def strong_force_closure_batch(W: ArrayLike, g: ArrayLike, *, tolerances: Tolerances = DEFAULT_TOLERANCES
-                               ) -> tuple[BoolArray, FloatArray]:
+def strong_force_closure_batch(W: ArrayLike, g: ArrayLike, *, tolerances: Tolerances = DEFAULT_TOLERANCES,
+                               length_scale: ArrayLike | None = None) -> tuple[BoolArray, FloatArray]:
     """Strong force closure (Theorem 3) and the LP (37)–(39)'s objective for B grasps.
 
     As :func:`quasigrasp.closure.strong_force.strong_force_closure` with the default box:
@@ -917,7 +919,7 @@ def strong_force_closure_batch(W: ArrayLike, g: ArrayLike, *, tolerances: Tolera
     """
     w, gv, _ = _check(W, g, None, True, False)
     nb = w.shape[0]
-    norm = normalize_arrays(w, gv)
+    norm = normalize_arrays(w, gv, length_scale=length_scale)
     status = np.full(nb, NUMERICAL_TROUBLE, dtype=np.int8)
     sfc = np.zeros(nb, dtype=np.bool_)
     objective = np.full(nb, np.nan)

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import click
 
-from ..batch import analyze_records, read_json_lines
+from ..batch import analyze_records, analyze_records_fast, read_json_lines
 from ..validation import GraspInputError
 
 __all__ = ["batch"]
@@ -16,11 +16,14 @@ __all__ = ["batch"]
 
 @click.command("batch")
 @click.argument("file", type=click.Path(dir_okay=False, path_type=str, allow_dash=True))
-@click.option("--engine", type=click.Choice(["highs", "fast"]), default="highs", show_default=True)
+@click.option("--engine", type=click.Choice(["highs", "fast"]), default="highs", show_default=True,
+              help="LP engine of the full analysis.")
+@click.option("--fast", "use_kernels", is_flag=True,
+              help="The SPEC's core keys only (closure and motion), through the compiled batch kernels.")
 @click.option("--only", "sections", multiple=True,
               type=click.Choice(["form_closure", "strong_force_closure", "closure", "motion", "forces", "sensitivity"]),
               help="Keep only these sections of each result (repeatable).")
-def batch(file: str, engine: str, sections: tuple[str, ...]) -> int:
+def batch(file: str, engine: str, use_kernels: bool, sections: tuple[str, ...]) -> int:
     """Analyse each grasp in FILE (one JSON object per line, or one JSON list; '-' reads
     stdin) and print one JSON result per line. A bad record gives {"ok": false, "error": ...}
     and does not stop the others; the exit status is 2 if any record was bad."""
@@ -49,7 +52,8 @@ def batch(file: str, engine: str, sections: tuple[str, ...]) -> int:
             rest = io.StringIO(first + stream.read())
             items = [rec for _, rec in read_json_lines(rest)]
     bad = 0
-    for result in analyze_records(items, engine=engine, sections=sections):
+    results = analyze_records_fast(items, sections) if use_kernels else analyze_records(items, engine, sections)
+    for result in results:
         bad += not result["ok"]
         click.echo(json.dumps(result, allow_nan=False))
     if bad:
