@@ -4,9 +4,8 @@ Nothing here uses quasigrasp's LP code: the oracles decide form closure with
 ``scipy.spatial.ConvexHull`` (origin strictly inside the hull of the columns of W_n) or
 with ``scipy.optimize.linprog`` on a differently posed LP.
 
-Import from a test with :func:`load` (tests have no ``__init__.py`` files)::
-
-    rg = importlib.import_module("_random_grasps")  # after sys.path insertion
+Import from a test as ``import _random_grasps as rg`` (tests/conftest.py puts this folder on
+``sys.path``; the test folders are not packages).
 """
 
 from __future__ import annotations

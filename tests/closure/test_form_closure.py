@@ -3,11 +3,9 @@ convex-hull oracle on thousands of random grasps, rank-deficient grasps and inva
 
 from __future__ import annotations
 
-import importlib.util
 import math
-import sys
-from pathlib import Path
 
+import _random_grasps as rg
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -15,12 +13,6 @@ from hypothesis import strategies as st
 
 import quasigrasp as qg
 from quasigrasp.closure.form import form_closure
-
-_spec = importlib.util.spec_from_file_location(
-    "_random_grasps", Path(__file__).with_name("_random_grasps.py"))
-rg = importlib.util.module_from_spec(_spec)
-sys.modules.setdefault("_random_grasps", rg)
-_spec.loader.exec_module(rg)
 
 HYP = settings(derandomize=True, max_examples=40, deadline=None)
 

@@ -3,10 +3,7 @@ by two methods, and Theorem 3 decided independently on random grasps."""
 
 from __future__ import annotations
 
-import importlib.util
-import sys
-from pathlib import Path
-
+import _random_grasps as rg
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -20,12 +17,6 @@ from quasigrasp.closure.strong_force import (
     squeezable_contacts,
     strong_force_closure,
 )
-
-_spec = importlib.util.spec_from_file_location(
-    "_random_grasps", Path(__file__).with_name("_random_grasps.py"))
-rg = importlib.util.module_from_spec(_spec)
-sys.modules.setdefault("_random_grasps", rg)
-_spec.loader.exec_module(rg)
 
 HYP = settings(derandomize=True, max_examples=40, deadline=None)
 TYPES = {"form", "strong_force", "force"}

@@ -4,9 +4,8 @@ Nothing here uses quasigrasp's LP, normalisation or wrench-matrix code: W_n is b
 numpy from points and normals, and the oracles solve the velocity formulation (13), (3')
 with ``scipy.optimize.linprog``.
 
-Import from a test file (tests have no ``__init__.py``)::
-
-    gen = _load_gen()   # importlib.util.spec_from_file_location on this file
+Import from a test file as ``import _gen as gen`` (tests/conftest.py puts this folder on
+``sys.path``; the test folders are not packages).
 
 Draw kinds (``Draw.kind``), each with random points in [-1, 1]^dim and random normals:
 

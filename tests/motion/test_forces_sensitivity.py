@@ -3,11 +3,9 @@ sensitivities eq (14), (16) with a finite-difference check on random grasps."""
 
 from __future__ import annotations
 
-import importlib.util
 import math
-import sys
-from pathlib import Path
 
+import _gen as gen
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -17,19 +15,6 @@ from scipy.optimize import linprog
 import quasigrasp as qg
 from quasigrasp.motion.forces import force_indeterminacy, intensities_from_torques
 from quasigrasp.motion.sensitivity import motion_sensitivity
-
-
-def _load_gen():
-    name = "_motion_gen"
-    if name not in sys.modules:
-        spec = importlib.util.spec_from_file_location(name, Path(__file__).with_name("_gen.py"))
-        mod = importlib.util.module_from_spec(spec)
-        sys.modules[name] = mod
-        spec.loader.exec_module(mod)
-    return sys.modules[name]
-
-
-gen = _load_gen()
 
 HYP = settings(derandomize=True, max_examples=20, deadline=None)
 MASS, G0 = 2.0, 9.81

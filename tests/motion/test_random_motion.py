@@ -14,10 +14,8 @@ from __future__ import annotations
 
 import collections
 import functools
-import importlib.util
-import sys
-from pathlib import Path
 
+import _gen as gen
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -25,19 +23,6 @@ from hypothesis import strategies as st
 from scipy.optimize import minimize, nnls
 
 import quasigrasp as qg
-
-
-def _load_gen():
-    name = "_motion_gen"
-    if name not in sys.modules:
-        spec = importlib.util.spec_from_file_location(name, Path(__file__).with_name("_gen.py"))
-        mod = importlib.util.module_from_spec(spec)
-        sys.modules[name] = mod
-        spec.loader.exec_module(mod)
-    return sys.modules[name]
-
-
-gen = _load_gen()
 
 N_MIX = 2000  # status counts, duality, complementarity, Corollary 5.1
 N_INVARIANCE = 500  # reordering and rigid motion

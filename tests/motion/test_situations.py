@@ -4,11 +4,9 @@ same situations in other units (mm vs m, kN vs N)."""
 
 from __future__ import annotations
 
-import importlib.util
 import math
-import sys
-from pathlib import Path
 
+import _gen as gen
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -16,19 +14,6 @@ from hypothesis import strategies as st
 
 import quasigrasp as qg
 from quasigrasp.motion.forces import force_indeterminacy
-
-
-def _load_gen():
-    name = "_motion_gen"
-    if name not in sys.modules:
-        spec = importlib.util.spec_from_file_location(name, Path(__file__).with_name("_gen.py"))
-        mod = importlib.util.module_from_spec(spec)
-        sys.modules[name] = mod
-        spec.loader.exec_module(mod)
-    return sys.modules[name]
-
-
-gen = _load_gen()
 
 HYP = settings(derandomize=True, max_examples=15, deadline=None)
 MASS, G0 = 2.0, 9.81
