@@ -89,17 +89,21 @@ def _link_vertex_contacts(
     h = rel @ m
     found: list[tuple[int, Contact]] = []
     for k in range(world.n_vertices):
-        if abs(h[k]) > tol or not (tol < t[k] < length - max(tol, keep_out)):
+        if not (tol < t[k] < length - max(tol, keep_out)):
             continue
         others = np.delete(h, k)
-        if np.all(others >= -tol):
+        if np.all(others >= -tol):  # the object lies left of the link: vertex k touches or crosses
             normal, gap = m, float(h[k])
         elif np.all(others <= tol):
             normal, gap = -m, float(-h[k])
+        elif abs(h[k]) > tol:
+            continue
         else:  # the link cuts through the object
             normal, gap = (m, -float(others.max())) if others.max() <= -others.min() else (
                 -m, float(others.min()))
             gap = min(gap, -2.0 * tol)
+        if gap > tol:  # separated (a vertex that crossed the link by more than tol is kept: penetration)
+            continue
         found.append((k, Contact(world.vertices[k].copy(), normal, "vertex", k, gap,
                                  other_kind="link", tolerance=tol)))
     if not found and _chord_depth(world, s, e - u * keep_out) > tol:
