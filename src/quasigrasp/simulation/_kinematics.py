@@ -21,7 +21,7 @@ from numpy.typing import NDArray
 
 from ..geometry.polygon import ConvexPolygon, rotation_2d
 from ..hand.chain import PlanarHand
-from ..hand.contacts import HandContact
+from ..hand.contacts import HandContact, _link_vertex_contacts
 
 FloatArray = NDArray[np.float64]
 GapFunction = Callable[[FloatArray, Any, Any], float]
@@ -95,12 +95,21 @@ def penetration_depth(polygon: ConvexPolygon, pose: FloatArray, hand: PlanarHand
         pv, pn = palm_geometry(hand.palm)
         depth = max(depth, inside(verts, pv, pn), inside(pv, verts, normals))
     th = np.asarray(theta, dtype=float)
+    world = None
     for i, f in enumerate(hand.fingers):
         joints = f.joint_positions(th[hand.joint_slice(i)])
         tip = joints[-1]
         depth = max(depth, f.fingertip_radius - signed_distance(verts, normals, tip))
-        for a, b in itertools.pairwise(joints):
+        for k, (a, b) in enumerate(itertools.pairwise(joints)):
             depth = max(depth, segment_depth(normals, offsets, a, b))
+            # and by the measure find_contacts uses for a vertex on a link (the vertex's distance
+            # past the link's line, the C-function of Fig. 1): near a sharp vertex it exceeds the
+            # segment's depth, and a step accepted by one measure must not be refused by the other
+            if world is None:
+                world = polygon.transformed(pose)
+            keep_out = f.fingertip_radius if k == f.n_joints - 1 else 0.0
+            for _, c in _link_vertex_contacts(world, np.array([a, b]), keep_out, 0.0):
+                depth = max(depth, -c.gap)
     return depth
 
 

@@ -251,6 +251,12 @@ class _Simulator:
             stepped = self.advance(t, q, m.object_velocity, a, hand, theta, dt)
             if stepped is None:
                 outcome, message = "error", f"t = {t:.6g}: the maintained contacts could not be kept closed"
+                weight = self.scene.mass * float(np.linalg.norm(self.scene.gravity))
+                if m.contact_forces is not None and weight > 0.0:
+                    ratio = float(np.max(m.contact_forces)) / weight
+                    if ratio > 10.0:
+                        message += (f" (the object is being wedged out between the contacts: the largest contact "
+                                    f"force is {ratio:.0f} times its weight)")
                 break
             t, q = stepped
             if scene.end_time - t < 1e-9 * max(1.0, scene.end_time - scene.start_time):
