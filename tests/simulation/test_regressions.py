@@ -1,0 +1,18 @@
+"""Simulator regressions found on the study's random draws."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from quasigrasp.simulation import simulate
+from quasigrasp.simulation.study import random_scene
+
+
+def test_link_closing_on_a_sharp_vertex_does_not_stall() -> None:
+    # the eighth draw of seed 0: a finger link closes on a sharp object vertex while the fingertip
+    # and two palm contacts are kept; two penetration measures used to disagree there, so every
+    # step was refused ("the maintained contacts could not be kept closed")
+    rng = np.random.default_rng(0)
+    scenes = [random_scene(rng, 20, max_tilt=0.25) for _ in range(8)]
+    result = simulate(scenes[7])
+    assert result.outcome != "error", result.message
