@@ -13,3 +13,7 @@ HERE = Path(__file__).resolve().parent
 for folder in (HERE / "motion", HERE / "closure"):
     if str(folder) not in sys.path:
         sys.path.insert(0, str(folder))
+
+
+def pytest_configure(config):  # type: ignore[no-untyped-def]
+    config.addinivalue_line("markers", "regression(reason): a bug found in review and fixed; the test guards it")

@@ -25,9 +25,16 @@ from .validation import GraspInputError
 __all__ = ["analyze_records", "analyze_records_fast", "read_json_lines"]
 
 
-def read_json_lines(stream: TextIO) -> Iterator[tuple[int, Any]]:
-    """(line number, parsed object or GraspInputError) for each non-blank line."""
-    for lineno, line in enumerate(stream, start=1):
+def read_json_lines(stream: TextIO | Iterable[str | bytes]) -> Iterator[tuple[int, Any]]:
+    """(line number, parsed object or GraspInputError) for each non-blank line; a line that
+    cannot be decoded or parsed (bad UTF-8, malformed, nested too deeply, a 5000-digit number)
+    becomes a GraspInputError of its own and the next lines are still read."""
+    for lineno, raw in enumerate(stream, start=1):
+        try:
+            line = raw.decode("utf-8") if isinstance(raw, bytes) else raw
+        except UnicodeDecodeError:
+            yield lineno, GraspInputError("line", f"{lineno}: not valid UTF-8")
+            continue
         text = line.strip()
         if not text:
             continue
@@ -37,6 +44,10 @@ def read_json_lines(stream: TextIO) -> Iterator[tuple[int, Any]]:
             yield lineno, exc
         except json.JSONDecodeError as exc:
             yield lineno, GraspInputError("line", f"{lineno}: malformed JSON at column {exc.colno}: {exc.msg}")
+        except RecursionError:
+            yield lineno, GraspInputError("line", f"{lineno}: nested too deeply")
+        except ValueError as exc:  # e.g. an integer of more than 4300 digits
+            yield lineno, GraspInputError("line", f"{lineno}: {exc}")
 
 
 def _reject(name: str) -> float:
@@ -55,8 +66,7 @@ def analyze_records(records: Iterable[Any], engine: str = "highs", sections: tup
         except GraspInputError as exc:
             yield {"index": index, "ok": False, "error": str(exc)}
             continue
-        except (RuntimeError, ValueError, ArithmeticError, np.linalg.LinAlgError) as exc:
-            # a numerical failure on one record must not lose the others: report it
+        except Exception as exc:  # one record's failure must not lose the others: report it
             yield {"index": index, "ok": False, "error": f"internal: {exc.__class__.__name__}: {exc}"}
             continue
         out = {"index": index, "ok": True}
@@ -81,9 +91,6 @@ def analyze_records_fast(records: Iterable[Any], sections: tuple[str, ...] = ())
     (strong_force_closure, objective), ``closure`` and ``motion`` (status, object_velocity,
     contact_forces, contact_modes), in input order.
     """
-    from . import batch_kernels as bk
-    from .motion import predict_motion
-
     out: list[dict | None] = []
     groups: dict[tuple[int, int], list[tuple[int, Any]]] = {}
     for index, record in enumerate(records):
@@ -95,41 +102,66 @@ def analyze_records_fast(records: Iterable[Any], sections: tuple[str, ...] = ())
         except GraspInputError as exc:
             out.append({"index": index, "ok": False, "error": str(exc)})
             continue
+        except Exception as exc:  # never lose the other records
+            out.append({"index": index, "ok": False, "error": f"internal: {exc.__class__.__name__}: {exc}"})
+            continue
         out.append(None)
         groups.setdefault((grasp.n_q, grasp.n_c), []).append((index, grasp))
     for items in groups.values():
-        grasps = [g for _, g in items]
-        w = np.stack([g.wrench_matrix for g in grasps])
-        gx = np.stack([g.external_wrench for g in grasps])
-        b = np.stack([g.hand_normal_velocity for g in grasps])
-        length = np.array([g.normalized().length_scale for g in grasps])
-        motion = bk.predict_motion_batch(w, gx, b, length_scale=length)
-        fc, d = bk.form_closure_batch(w, length_scale=length)
-        sfc, objective = bk.strong_force_closure_batch(w, gx, length_scale=length)
-        names = motion.status_names()
-        for k, (index, grasp) in enumerate(items):
-            status = names[k]
-            q = motion.object_velocity[k]
-            c = motion.contact_forces[k]
-            modes = ["maintained" if m else "breaking" for m in motion.maintained[k]]
-            ok_motion = status in ("first_order_stable", "indeterminate")
-            if status == "indeterminate" and grasp.mass_matrix is not None:
-                ref = predict_motion(grasp)
-                q, c, modes = ref.object_velocity, ref.contact_forces, list(ref.contact_modes or ())
-            result = {
-                "index": index, "ok": True, "n_q": grasp.n_q, "n_c": grasp.n_c,
-                "form_closure": {"form_closure": bool(fc[k]), "measure": float(d[k])},
-                "strong_force_closure": {"strong_force_closure": bool(sfc[k]),
-                                         "objective": None if not np.isfinite(objective[k]) else float(objective[k])},
-                "closure": "form" if fc[k] else ("strong_force" if sfc[k] else "force"),
-                "motion": {"status": status,
-                           "object_velocity": np.asarray(q).tolist() if ok_motion else None,
-                           "contact_forces": np.asarray(c).tolist() if ok_motion else None,
-                           "contact_modes": modes if ok_motion else None},
-                "engine": "fast",
-            }
-            if sections:
-                result = {key: v for key, v in result.items()
-                          if key in sections or key in ("index", "ok", "n_q", "n_c", "engine")}
-            out[index] = result
+        try:
+            _fast_group(items, sections, out)
+        except Exception:  # a failing group falls back to the full analysis, record by record
+            for index, grasp in items:
+                try:
+                    full = analyze(grasp).to_dict()
+                    keep = ("form_closure", "strong_force_closure", "closure", "motion")
+                    result = {"index": index, "ok": True, "n_q": grasp.n_q, "n_c": grasp.n_c,
+                              **{k: full[k] for k in keep}, "engine": "highs"}
+                    if sections:
+                        result = {key: v for key, v in result.items()
+                                  if key in sections or key in ("index", "ok", "n_q", "n_c", "engine")}
+                    out[index] = result
+                except Exception as exc:
+                    out[index] = {"index": index, "ok": False, "error": f"internal: {exc.__class__.__name__}: {exc}"}
     return [r for r in out if r is not None]
+
+
+def _fast_group(items: list[tuple[int, Any]], sections: tuple[str, ...], out: list[dict | None]) -> None:
+    """One shape group of :func:`analyze_records_fast`, written into ``out``."""
+    from . import batch_kernels as bk
+    from .motion import predict_motion
+
+    grasps = [g for _, g in items]
+    w = np.stack([g.wrench_matrix for g in grasps])
+    gx = np.stack([g.external_wrench for g in grasps])
+    b = np.stack([g.hand_normal_velocity for g in grasps])
+    length = np.array([g.normalized().length_scale for g in grasps])
+    motion = bk.predict_motion_batch(w, gx, b, length_scale=length)
+    fc, d = bk.form_closure_batch(w, length_scale=length)
+    sfc, objective = bk.strong_force_closure_batch(w, gx, length_scale=length)
+    names = motion.status_names()
+    for k, (index, grasp) in enumerate(items):
+        status = names[k]
+        q = motion.object_velocity[k]
+        c = motion.contact_forces[k]
+        modes = ["maintained" if m else "breaking" for m in motion.maintained[k]]
+        ok_motion = status in ("first_order_stable", "indeterminate")
+        if status == "indeterminate" and grasp.mass_matrix is not None:
+            ref = predict_motion(grasp)
+            q, c, modes = ref.object_velocity, ref.contact_forces, list(ref.contact_modes or ())
+        result = {
+            "index": index, "ok": True, "n_q": grasp.n_q, "n_c": grasp.n_c,
+            "form_closure": {"form_closure": bool(fc[k]), "measure": float(d[k])},
+            "strong_force_closure": {"strong_force_closure": bool(sfc[k]),
+                                     "objective": None if not np.isfinite(objective[k]) else float(objective[k])},
+            "closure": "form" if fc[k] else ("strong_force" if sfc[k] else "force"),
+            "motion": {"status": status,
+                       "object_velocity": np.asarray(q).tolist() if ok_motion else None,
+                       "contact_forces": np.asarray(c).tolist() if ok_motion else None,
+                       "contact_modes": modes if ok_motion else None},
+            "engine": "fast",
+        }
+        if sections:
+            result = {key: v for key, v in result.items()
+                      if key in sections or key in ("index", "ok", "n_q", "n_c", "engine")}
+        out[index] = result

@@ -53,6 +53,7 @@ from .lp import _simplex
 from .lp._simplex import HAVE_NUMBA, INFEASIBLE, OPTIMAL, UNBOUNDED, _core, njit
 from .normalization import NormalizedArrays, normalize_arrays
 from .tolerances import DEFAULT_TOLERANCES, Tolerances
+from .validation import MAX_MAGNITUDE, GraspInputError
 
 try:  # pragma: no cover - depends on the environment
     import numba
@@ -734,26 +735,53 @@ def _nchunks(nb: int) -> int:
     return max(1, min(nb, 1 if threads == 1 else 8 * threads))
 
 
+def _array(value: ArrayLike, field: str) -> FloatArray:
+    """A real float array (any shape) or GraspInputError naming ``field``."""
+    try:
+        arr = np.asarray(value)
+    except (ValueError, TypeError, OverflowError):
+        raise GraspInputError(field, "expected a rectangular array of numbers") from None
+    if arr.dtype == object or arr.dtype.kind not in "biuf":
+        kind = "complex numbers" if arr.dtype.kind == "c" else "not a rectangular array of real numbers"
+        raise GraspInputError(field, f"expected real numbers, got {kind}")
+    arr = arr.astype(np.float64)
+    if not np.all(np.isfinite(arr)):
+        raise GraspInputError(field, "contains non-finite numbers")
+    if arr.size and float(np.abs(arr).max()) > MAX_MAGNITUDE:
+        raise GraspInputError(field, f"contains a number of magnitude above {MAX_MAGNITUDE:g}")
+    return arr
+
+
+def _length_scales(length_scale: ArrayLike | None, nb: int) -> FloatArray | None:
+    if length_scale is None:
+        return None
+    ls = _array(length_scale, "length_scale")
+    if ls.ndim == 0:
+        ls = np.full(nb, float(ls))
+    if ls.shape != (nb,):
+        raise GraspInputError("length_scale", f"expected shape ({nb},), got {ls.shape}")
+    if np.any(ls <= 0.0):
+        raise GraspInputError("length_scale", "every length scale must be positive")
+    return ls
+
+
 def _check(W: ArrayLike, g: ArrayLike | None, b: ArrayLike | None, need_g: bool, need_b: bool
            ) -> tuple[FloatArray, FloatArray, FloatArray]:
-    w = np.asarray(W, dtype=np.float64)
+    w = _array(W, "W")
     if w.ndim != 3 or w.shape[1] not in (3, 6) or w.shape[2] < 1:
-        raise ValueError(f"W: expected shape (B, 3 or 6, n_c >= 1), got {w.shape}")
+        raise GraspInputError("W", f"expected shape (B, 3 or 6, n_c >= 1), got {w.shape}")
     nb, n_q, n_c = w.shape
-    gv = np.zeros((nb, n_q)) if g is None else np.asarray(g, dtype=np.float64)
-    bv = np.zeros((nb, n_c)) if b is None else np.asarray(b, dtype=np.float64)
+    gv = np.zeros((nb, n_q)) if g is None else _array(g, "g")
+    bv = np.zeros((nb, n_c)) if b is None else _array(b, "b")
     if need_g and gv.shape != (nb, n_q):
-        raise ValueError(f"g: expected shape ({nb}, {n_q}), got {gv.shape}")
+        raise GraspInputError("g", f"expected shape ({nb}, {n_q}), got {gv.shape}")
     if need_b and bv.shape != (nb, n_c):
-        raise ValueError(f"b: expected shape ({nb}, {n_c}), got {bv.shape}")
-    for name, arr in (("W", w), ("g", gv), ("b", bv)):
-        if not np.all(np.isfinite(arr)):
-            raise ValueError(f"{name}: contains non-finite numbers")
+        raise GraspInputError("b", f"expected shape ({nb}, {n_c}), got {bv.shape}")
     nf = 2 if n_q == 3 else 3
     zero = np.linalg.norm(w[:, :nf], axis=1) == 0.0
     if zero.any():
         k, i = np.argwhere(zero)[0]
-        raise ValueError(f"W[{k}]: column {i} has a zero force part (zero normal)")
+        raise GraspInputError(f"W[{k}]", f"column {i} has a zero force part (zero normal)")
     return w, gv, bv
 
 
@@ -823,14 +851,14 @@ def predict_motion_batch(
     """
     w, gv, bv = _check(W, g, b, True, True)
     nb, n_q, n_c = w.shape
-    norm = normalize_arrays(w, gv, bv, length_scale=length_scale)
+    norm = normalize_arrays(w, gv, bv, length_scale=_length_scales(length_scale, nb))
     status = np.full(nb, NUMERICAL_TROUBLE, dtype=np.int8)
     x = np.full((nb, n_q), np.nan)
     x_lp = np.full((nb, n_q), np.nan)
     c = np.full((nb, n_c), np.nan)
     maint = np.zeros((nb, n_c), dtype=np.bool_)
     if engine not in ("fast", "highs"):
-        raise ValueError(f"engine: expected 'fast' or 'highs', got {engine!r}")
+        raise GraspInputError("engine", f"expected 'fast' or 'highs', got {engine!r}")
     if engine == "fast" and HAVE_NUMBA and nb:
         motion_kernel = _kernels()[0]
         rdiag = _c(norm.velocity_scale[:, None] * norm.row_scale)
@@ -887,7 +915,7 @@ def form_closure_batch(W: ArrayLike, *, tolerances: Tolerances = DEFAULT_TOLERAN
     """
     w, _, _ = _check(W, None, None, False, False)
     nb, n_q, _ = w.shape
-    norm = normalize_arrays(w, length_scale=length_scale)
+    norm = normalize_arrays(w, length_scale=_length_scales(length_scale, w.shape[0]))
     status = np.full(nb, NUMERICAL_TROUBLE, dtype=np.int8)
     closed = np.zeros(nb, dtype=np.bool_)
     measure = np.full(nb, np.nan)
@@ -919,7 +947,7 @@ def strong_force_closure_batch(W: ArrayLike, g: ArrayLike, *, tolerances: Tolera
     """
     w, gv, _ = _check(W, g, None, True, False)
     nb = w.shape[0]
-    norm = normalize_arrays(w, gv, length_scale=length_scale)
+    norm = normalize_arrays(w, gv, length_scale=_length_scales(length_scale, w.shape[0]))
     status = np.full(nb, NUMERICAL_TROUBLE, dtype=np.int8)
     sfc = np.zeros(nb, dtype=np.bool_)
     objective = np.full(nb, np.nan)

@@ -71,6 +71,7 @@ from .grasp import Grasp, as_grasp, null_space, numerical_rank
 from .lp import LinearProgram, LPStatus, solve
 from .motion.velocity import MotionStatus
 from .tolerances import DEFAULT_TOLERANCES, Tolerances
+from .validation import GraspInputError
 
 __all__ = [
     "STATUS_CODES",
@@ -414,17 +415,21 @@ def _status(found: list[_Found], any_kinematic: bool, variant: str) -> MotionSta
 
 
 def _check_args(n_q: int, n_c: int, rank_w: int, variant: str, max_contacts: int, force: bool) -> None:
-    if variant not in _VARIANTS:
-        raise ValueError(f"variant: expected 'all' or 'square', got {variant!r}")
+    if not isinstance(variant, str) or variant not in _VARIANTS:
+        raise GraspInputError("variant", f"expected 'all' or 'square', got {variant!r}")
+    if type(max_contacts) is not int or max_contacts < 1:
+        raise GraspInputError("max_contacts", f"expected an integer >= 1, got {max_contacts!r}")
     if n_c > max_contacts and not force:
-        raise ValueError(
+        raise GraspInputError(
+            "max_contacts",
             f"n_c = {n_c} contacts exceeds max_contacts = {max_contacts}: the classical approach "
-            f"enumerates 2^n_c = {2**n_c} combinations; pass force=True or raise max_contacts"
+            f"enumerates 2^n_c = {2**n_c} combinations; pass force=True or raise max_contacts",
         )
     if variant == "square" and rank_w < n_q:
-        raise ValueError(
-            f"variant='square' needs rank(W_n) = n_q = {n_q}, got rank {rank_w} (n_c = {n_c}): "
-            "no square system is regular; use variant='all'"
+        raise GraspInputError(
+            "variant",
+            f"'square' needs rank(W_n) = n_q = {n_q}, got rank {rank_w} (n_c = {n_c}): "
+            "no square system is regular; use variant='all'",
         )
 
 

@@ -227,6 +227,9 @@ class Grasp:
     tolerances: Tolerances = field(default=DEFAULT_TOLERANCES, compare=False)
 
     def __post_init__(self) -> None:
+        if not isinstance(self.tolerances, Tolerances):
+            got = type(self.tolerances).__name__
+            raise GraspInputError("tolerances", f"expected a quasigrasp.Tolerances, got {got}")
         w = as_matrix(self.wrench_matrix, "wrench_matrix")
         n_q, n_c = w.shape
         if n_q not in (3, 6):

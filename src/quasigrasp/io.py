@@ -83,7 +83,7 @@ def grasp_from_dict(data: Any) -> Grasp:
 
     check_keys(data, "", _CONTACT_FORM, {"dimension", "contacts"})
     dim = data["dimension"]
-    if isinstance(dim, bool) or dim not in (2, 3):
+    if type(dim) is not int or dim not in (2, 3):
         raise GraspInputError("dimension", f"expected 2 (planar) or 3 (spatial), got {dim!r}")
     contacts = data["contacts"]
     if not isinstance(contacts, list):
@@ -220,11 +220,23 @@ def read_grasp_data(path: str | Path) -> Any:
             line = getattr(getattr(exc, "problem_mark", None), "line", None)
             where = f" at line {line + 1}" if line is not None else ""
             raise GraspInputError("file", f"{p}: malformed YAML{where}") from None
+        except RecursionError:
+            raise GraspInputError("file", f"{p}: nested too deeply") from None
     try:
         return json.loads(text, parse_constant=_reject_constant)
-    except json.JSONDecodeError as exc:
-        where = f"line {exc.lineno} column {exc.colno}"
-        raise GraspInputError("file", f"{p}: malformed JSON at {where}: {exc.msg}") from None
+    except RecursionError:
+        raise GraspInputError("file", f"{p}: nested too deeply") from None
+    except GraspInputError:
+        raise
+    except ValueError as exc:  # e.g. an integer of more than 4300 digits
+        if not isinstance(exc, json.JSONDecodeError):
+            raise GraspInputError("file", f"{p}: {exc}") from None
+        raise _decode_error(p, exc) from None
+
+
+def _decode_error(p: Path, exc: json.JSONDecodeError) -> GraspInputError:
+    where = f"line {exc.lineno} column {exc.colno}"
+    return GraspInputError("file", f"{p}: malformed JSON at {where}: {exc.msg}")
 
 
 def _reject_constant(name: str) -> float:

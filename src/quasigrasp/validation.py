@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -24,6 +25,7 @@ __all__ = [
     "as_positive_number",
     "as_vector",
     "check_keys",
+    "writable_output_path",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -38,11 +40,23 @@ class GraspInputError(ValueError):
         super().__init__(f"{field}: {problem}")
 
 
-def _contains_bool(value: Any) -> bool:
+#: the largest magnitude accepted anywhere: products and squares of inputs must stay finite
+MAX_MAGNITUDE = 1e150
+
+
+def _contains_bool(value: Any, depth: int = 0) -> bool:
     """True when a (nested) list/tuple holds a bool or numpy bool: JSON's true is not 1."""
+    if depth > 32:  # no array here is that deep; a YAML list that contains itself is infinitely so
+        raise RecursionError
     if isinstance(value, list | tuple):
-        return any(isinstance(v, bool | np.bool_) or _contains_bool(v) for v in value)
+        return any(isinstance(v, bool | np.bool_) or _contains_bool(v, depth + 1) for v in value)
     return False
+
+
+def _check_magnitude(arr: FloatArray, field: str) -> FloatArray:
+    if arr.size and float(np.max(np.abs(arr))) > MAX_MAGNITUDE:
+        raise GraspInputError(field, f"contains a number of magnitude above {MAX_MAGNITUDE:g}")
+    return arr
 
 
 def _to_float_array(value: Any, field: str) -> FloatArray:
@@ -55,25 +69,34 @@ def _to_float_array(value: Any, field: str) -> FloatArray:
             finite = True
         else:
             if finite:
-                return np.array(value, dtype=np.float64)
+                return _check_magnitude(np.array(value, dtype=np.float64), field)
         if not finite:
             raise GraspInputError(field, "contains a non-finite number (nan or inf)")
     if isinstance(value, str | bytes | Mapping):
         raise GraspInputError(field, f"expected numbers, got {type(value).__name__}")
-    if isinstance(value, bool) or _contains_bool(value):
+    try:
+        has_bool = isinstance(value, bool) or _contains_bool(value)
+    except RecursionError:
+        raise GraspInputError(field, "is nested too deeply (or refers to itself)") from None
+    if has_bool:
         raise GraspInputError(field, "expected numbers, got a boolean")
     try:
         arr = np.asarray(value)
-    except (ValueError, TypeError) as exc:  # ragged lists
+    except (ValueError, TypeError, OverflowError) as exc:  # ragged lists, huge integers
         raise GraspInputError(field, f"expected a rectangular array of numbers ({exc})") from None
-    if arr.dtype == object or arr.dtype.kind not in "biuf":
+    if arr.dtype == object or arr.dtype.kind not in "biufc":
         raise GraspInputError(field, "expected a rectangular array of numbers")
     if arr.dtype.kind == "b":
         raise GraspInputError(field, "expected numbers, got booleans")
-    arr = arr.astype(np.float64)
+    if arr.dtype.kind == "c":
+        raise GraspInputError(field, "expected real numbers, got complex ones")
+    try:
+        arr = arr.astype(np.float64)
+    except OverflowError:
+        raise GraspInputError(field, f"contains a number of magnitude above {MAX_MAGNITUDE:g}") from None
     if not np.all(np.isfinite(arr)):
         raise GraspInputError(field, "contains a non-finite number (nan or inf)")
-    return arr
+    return _check_magnitude(arr, field)
 
 
 def as_vector(value: Any, field: str, length: int | None = None) -> FloatArray:
@@ -104,9 +127,14 @@ def as_positive_number(value: Any, field: str) -> float:
     """A finite number > 0."""
     if isinstance(value, bool) or not isinstance(value, int | float | np.integer | np.floating):
         raise GraspInputError(field, f"expected a number, got {type(value).__name__}")
-    x = float(value)
+    try:
+        x = float(value)
+    except OverflowError:
+        raise GraspInputError(field, "is not finite") from None
     if not math.isfinite(x):
         raise GraspInputError(field, "is not finite")
+    if x > MAX_MAGNITUDE:
+        raise GraspInputError(field, f"is above {MAX_MAGNITUDE:g}")
     if x <= 0.0:
         raise GraspInputError(field, f"must be positive, got {x:g}")
     return x
@@ -117,10 +145,10 @@ def check_keys(
 ) -> Mapping[str, Any]:
     """A mapping with no unknown keys and all required ones."""
     if not isinstance(mapping, Mapping):
-        raise GraspInputError(field, f"expected an object, got {type(mapping).__name__}")
+        raise GraspInputError(field or "grasp", f"expected an object, got {type(mapping).__name__}")
     for key in mapping:
         if not isinstance(key, str):
-            raise GraspInputError(field, f"keys must be strings, got {key!r}")
+            raise GraspInputError(field or "grasp", f"keys must be strings, got {key!r}")
         if key not in allowed:
             hint = ", ".join(sorted(allowed))
             name = f"{field}.{key}" if field else key
@@ -129,3 +157,30 @@ def check_keys(
         if key not in mapping:
             raise GraspInputError(f"{field}.{key}" if field else key, "is required")
     return mapping
+
+
+def writable_output_path(path: Any, field: str, suffixes: tuple[str, ...]) -> Path:
+    """An output file path with one of ``suffixes`` whose directory exists and is writable,
+    checked before any work is done; else GraspInputError naming ``field``.
+
+    >>> writable_output_path("out.jpg", "--gif", (".gif",))
+    Traceback (most recent call last):
+    ...
+    quasigrasp.validation.GraspInputError: --gif: unsupported suffix '.jpg' (use .gif)
+    """
+    p = Path(str(path))
+    if p.suffix.lower() not in suffixes:
+        shown = repr(p.suffix) if p.suffix else "none"
+        raise GraspInputError(field, f"unsupported suffix {shown} (use {', '.join(suffixes)})")
+    parent = p.parent if str(p.parent) else Path(".")
+    if not parent.is_dir():
+        raise GraspInputError(field, f"directory {str(parent)!r} does not exist")
+    existed = p.exists()
+    try:  # really try: permissions say little for root or on special file systems
+        with open(p, "ab"):
+            pass
+    except OSError as exc:
+        raise GraspInputError(field, f"{p} cannot be written ({exc.strerror or exc.__class__.__name__})") from None
+    if not existed:
+        p.unlink(missing_ok=True)
+    return p

@@ -6,8 +6,8 @@ status 2, nothing on stdout, never a traceback, a hang or a wrong answer; a batc
 its good records because of a bad one; the Python API raises ``GraspInputError`` (a
 ``ValueError``) whose message starts with the field name, never another exception type.
 
-Known violations are ``xfail(strict=True)`` with the precise reason, so the suite stays green
-and each one turns into a failure (XPASS) once it is fixed.
+Violations found by the review carry ``xf(reason)``: they were ``xfail(strict=True)`` until
+fixed, and now mark regression tests with the reason they were written.
 """
 
 from __future__ import annotations
@@ -100,7 +100,10 @@ def api_bad(fn, field):
 
 
 def xf(reason):
-    return pytest.mark.xfail(strict=True, reason=reason)
+    """A violation this review found; all are fixed now, so the mark only records what it was
+    (``regression`` is registered in tests/conftest.py). A new violation: use
+    ``pytest.mark.xfail(strict=True, reason=...)``."""
+    return pytest.mark.regression(reason)
 
 
 # ------------------------------------------------------------------- analyze: grasp files

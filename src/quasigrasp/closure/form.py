@@ -42,9 +42,7 @@ class Normalization:
         if value is None:
             return None
         if isinstance(value, Normalization):
-            if value.A.shape[1] != n_c:
-                raise GraspInputError("normalization.A", f"expected {n_c} columns, got {value.A.shape[1]}")
-            return value
+            return cls.of(value.A, value.h, n_c)  # re-checked: a Normalization can be built from anything
         if not isinstance(value, tuple | list) or len(value) != 2:
             raise GraspInputError("normalization", "expected a pair (A, h)")
         return cls.of(value[0], value[1], n_c)

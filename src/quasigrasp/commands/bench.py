@@ -7,6 +7,7 @@ import json
 import click
 
 from ..experiment import format_table, run_experiment, write_plot
+from ..validation import writable_output_path
 
 __all__ = ["bench"]
 
@@ -23,6 +24,9 @@ __all__ = ["bench"]
 def bench(quick: bool, per_nc: int | None, seed: int, plot_path: str, json_path: str | None) -> None:
     """Time predict_motion (exact status) against the classical approach and scipy on random
     planar grasps with 3 to 18 contacts (see quasigrasp.experiment_draw for the draw)."""
+    writable_output_path(plot_path, "--plot", (".png",))
+    if json_path:
+        writable_output_path(json_path, "--json", (".json",))
     if quick:
         result = run_experiment(per_nc=per_nc or 60, seed=seed, classical_budget=0.6, naive_samples=60,
                                 reference_samples=30, closure_samples=60, quick=True,

@@ -6,6 +6,8 @@ import json
 
 import click
 
+from ..validation import writable_output_path
+
 __all__ = ["simulate"]
 
 
@@ -30,6 +32,8 @@ def simulate(scene_file: str, as_json: bool, steps: int | None, gif: str | None,
     from ..simulation.scene import load_scene
     from ..simulation.simulate import simulate as run
 
+    if gif is not None:
+        writable_output_path(gif, "--gif", (".gif",))
     scene = load_scene(scene_file)
     result = run(scene, steps=steps)
     if gif is not None:

@@ -31,5 +31,7 @@ def solve(problem: LinearProgram, engine: str = "highs") -> LPSolution:
     try:
         func = _ENGINES[engine]
     except KeyError:
-        raise ValueError(f"engine: unknown LP engine {engine!r} (known: highs, {', '.join(_ENGINES)})") from None
+        from ..validation import GraspInputError
+
+        raise GraspInputError("engine", f"unknown LP engine {engine!r} (known: highs, fast)") from None
     return func(problem)

@@ -29,6 +29,7 @@ from numpy.typing import NDArray
 
 from ..grasp import Grasp, as_grasp, null_space, numerical_rank
 from ..lp import LinearProgram, LPStatus, solve
+from ..validation import GraspInputError
 from .least_norm import least_norm_on_face
 
 __all__ = ["MotionResult", "MotionStatus", "predict_motion", "velocity_formulation_lp"]
@@ -213,7 +214,7 @@ def predict_motion(grasp: Grasp, engine: str = "highs", tie_break: str = "auto")
     ('first_order_stable', [0.1, 0.0, 0.0], ('maintained', 'maintained', 'maintained'))
     """
     if tie_break not in ("auto", "kinetic_energy", "norm", "lp"):
-        raise ValueError(f"tie_break: expected auto, kinetic_energy, norm or lp, got {tie_break!r}")
+        raise GraspInputError("tie_break", f"expected auto, kinetic_energy, norm or lp, got {tie_break!r}")
     grasp = as_grasp(grasp)
     tol = grasp.tolerances
     ng = grasp.normalized()
@@ -283,7 +284,7 @@ def predict_motion(grasp: Grasp, engine: str = "highs", tie_break: str = "auto")
             metric = scale[:, None] * mass * scale[None, :]
             used = "least_kinetic_energy"
         elif tie_break == "kinetic_energy":
-            raise ValueError("tie_break: kinetic_energy needs gravity with mass and inertia")
+            raise GraspInputError("tie_break", "kinetic_energy needs gravity with mass and inertia (gravity.inertia)")
         else:
             scale = ng.velocity_scale * ng.row_scale
             metric = np.diag(scale**2)

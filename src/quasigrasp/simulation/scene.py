@@ -45,7 +45,7 @@ from numpy.typing import NDArray
 
 from ..geometry.polygon import ConvexPolygon, as_pose
 from ..hand.chain import Finger, Palm, PlanarHand
-from ..validation import GraspInputError, as_matrix, as_positive_number, as_vector, check_keys
+from ..validation import MAX_MAGNITUDE, GraspInputError, as_matrix, as_positive_number, as_vector, check_keys
 
 __all__ = [
     "DEFAULT_SCENE_TOLERANCE",
@@ -172,9 +172,14 @@ class Scene:
 def _number(value: Any, field: str) -> float:
     if isinstance(value, bool) or not isinstance(value, int | float):
         raise GraspInputError(field, f"expected a number, got {type(value).__name__}")
-    x = float(value)
+    try:
+        x = float(value)
+    except OverflowError:
+        raise GraspInputError(field, "is not finite") from None
     if not math.isfinite(x):
         raise GraspInputError(field, "is not finite")
+    if abs(x) > MAX_MAGNITUDE:
+        raise GraspInputError(field, f"has magnitude above {MAX_MAGNITUDE:g}")
     return x
 
 
@@ -251,6 +256,9 @@ def _trajectory(d: Any, n_theta: int) -> tuple[FloatArray, FloatArray]:
         t = _number(wp["time"], f"{field}.time")
         if times and t <= times[-1]:
             raise GraspInputError(f"{field}.time", f"times must increase strictly (previous {times[-1]:g})")
+        if times and t - times[-1] < 1e-9 * max(1.0, abs(t)):
+            raise GraspInputError(f"{field}.time", f"is only {t - times[-1]:.3g} after the previous waypoint "
+                                  "(at least 1e-9 of the time scale is needed)")
         a = as_vector(wp["joint_angles"], f"{field}.joint_angles", length=n_theta)
         times.append(t)
         angles.append(a)
@@ -260,7 +268,7 @@ def _trajectory(d: Any, n_theta: int) -> tuple[FloatArray, FloatArray]:
 def scene_from_dict(data: Any) -> Scene:
     """A :class:`Scene` from its JSON form (validated; errors name the field)."""
     top = check_keys(
-        data, "",
+        data, "scene" if not isinstance(data, dict) else "",
         {"name", "description", "object", "gravity", "hand", "trajectory", "steps", "step_size",
          "contact_tolerance"},
         {"object", "hand", "trajectory"},
@@ -347,10 +355,16 @@ def load_scene(path: str | Path) -> Scene:
         text = p.read_text(encoding="utf-8")
     except OSError as exc:
         raise GraspInputError(str(path), f"cannot read: {exc.strerror or exc}") from None
+    except UnicodeDecodeError:
+        raise GraspInputError(str(path), "is not valid UTF-8 text") from None
     try:
         data = json.loads(text)
     except json.JSONDecodeError as exc:
         raise GraspInputError(str(path), f"invalid JSON at line {exc.lineno} column {exc.colno}: {exc.msg}") from None
+    except RecursionError:
+        raise GraspInputError(str(path), "is nested too deeply") from None
+    except ValueError as exc:  # e.g. an integer of more than 4300 digits
+        raise GraspInputError(str(path), str(exc)) from None
     return scene_from_dict(data)
 
 

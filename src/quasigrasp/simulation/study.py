@@ -215,6 +215,8 @@ class StudyResult:
 def run_study(n_objects: int = 100, n_steps: int = 30, seed: int = 0, max_tilt: float = 0.25) -> StudyResult:
     """Simulate ``n_objects`` random scenes (:func:`random_scene`) of ``n_steps`` steps each;
     ``max_tilt`` bounds the tilt of gravity from the palm normal (0: a level palm, as in Fig. 4)."""
+    if isinstance(max_tilt, bool) or not isinstance(max_tilt, int | float) or not 0.0 <= max_tilt <= 1.0:
+        raise GraspInputError("max_tilt", f"must be a number in [0, 1] (radians), got {max_tilt!r}")
     for name, value, low in (("n_objects", n_objects, 1), ("n_steps", n_steps, 1), ("seed", seed, 0)):
         if isinstance(value, bool) or not isinstance(value, int | np.integer) or value < low:
             raise GraspInputError(name, f"must be an integer >= {low}, got {value!r}")
