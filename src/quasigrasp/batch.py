@@ -132,9 +132,10 @@ def _fast_group(items: list[tuple[int, Any]], sections: tuple[str, ...], out: li
     from .motion import predict_motion
 
     grasps = [g for _, g in items]
-    w = np.stack([g.wrench_matrix for g in grasps])
-    gx = np.stack([g.external_wrench for g in grasps])
-    b = np.stack([g.hand_normal_velocity for g in grasps])
+    arrays = [g.centered_arrays() for g in grasps]  # moments about each grasp's centre
+    w = np.stack([a[0] for a in arrays])
+    gx = np.stack([a[1] for a in arrays])
+    b = np.stack([a[2] for a in arrays])
     length = np.array([g.normalized().length_scale for g in grasps])
     motion = bk.predict_motion_batch(w, gx, b, length_scale=length)
     fc, d = bk.form_closure_batch(w, length_scale=length)
@@ -142,11 +143,11 @@ def _fast_group(items: list[tuple[int, Any]], sections: tuple[str, ...], out: li
     names = motion.status_names()
     for k, (index, grasp) in enumerate(items):
         status = names[k]
-        q = motion.object_velocity[k]
+        q = arrays[k][4].T @ motion.object_velocity[k]  # the twist about the grasp's reference point
         c = motion.contact_forces[k]
         modes = ["maintained" if m else "breaking" for m in motion.maintained[k]]
         ok_motion = status in ("first_order_stable", "indeterminate")
-        if status == "indeterminate" and grasp.mass_matrix is not None:
+        if status == "indeterminate":  # the tie-break (least norm about the reference point, or KE)
             ref = predict_motion(grasp)
             q, c, modes = ref.object_velocity, ref.contact_forces, list(ref.contact_modes or ())
         result = {

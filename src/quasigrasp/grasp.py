@@ -67,6 +67,19 @@ def null_space(matrix: FloatArray, rtol: float = DEFAULT_TOLERANCES.rank) -> Flo
     return vt[r:].T.copy()
 
 
+def wrench_shift(d: FloatArray) -> FloatArray:
+    """S with ``S w`` the wrench ``w`` (about a point r) taken about ``r + d``: the moment
+    becomes ``m - d x f``; a twist about ``r + d`` maps back to one about r by ``S^T``.
+
+    >>> wrench_shift(np.array([1.0, 0.0])) @ np.array([0.0, 1.0, 0.0])
+    array([ 0.,  1., -1.])
+    """
+    if d.shape[0] == 2:
+        return np.array([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [d[1], -d[0], 1.0]])
+    cross = np.array([[0.0, -d[2], d[1]], [d[2], 0.0, -d[0]], [-d[1], d[0], 0.0]])
+    return np.block([[np.eye(3), np.zeros((3, 3))], [-cross, np.eye(3)]])
+
+
 def clean_roundoff(values: FloatArray, magnitudes: FloatArray, rtol: float = 1e-12) -> FloatArray:
     """``values`` with entries below ``rtol`` times their ``magnitudes`` set to exactly 0.
 
@@ -177,10 +190,13 @@ class Gravity:
 class NormalizedGrasp:
     """The dimensionless problem the analyses solve (see :mod:`quasigrasp.tolerances`).
 
-    ``wrench_matrix = D W_n``, ``external_wrench = D g_ext / F``,
-    ``hand_normal_velocity = J_n theta_dot / V`` with ``D = diag(1, .., 1/L, ..)`` (1 on the
-    force rows, 1/L on the moment rows). A twist of the normalised problem maps back as
-    ``q_dot = V * D q_dot_n`` and intensities as ``c_n = F * c_n_normalised``.
+    ``wrench_matrix = D S W_n``, ``external_wrench = D S g_ext / F``,
+    ``hand_normal_velocity = J_n theta_dot / V``. ``S`` moves the moments to the ``center`` (the
+    contacts' centroid, for grasps given by points; identity in matrix form), so that a grasp far
+    from its reference point keeps its geometry well above roundoff; ``D = diag(1, .., 1/L, ..)``
+    (1 on the force rows, 1/L on the moment rows). A twist of the normalised problem maps back as
+    ``q_dot = V * twist_map q_dot_n`` with ``twist_map = S^T D``, and intensities as
+    ``c_n = F * c_n_normalised``.
     """
 
     wrench_matrix: FloatArray
@@ -190,15 +206,16 @@ class NormalizedGrasp:
     force_scale: float
     velocity_scale: float
     row_scale: FloatArray  # the diagonal of D
+    twist_map: FloatArray  # S^T D
+    center: FloatArray | None = None  # the point the normalised moments are taken about
 
     def twist_to_physical(self, twist: FloatArray) -> FloatArray:
         """q_dot of the normalised problem (a vector, or twists as columns) in physical units."""
         return self.velocity_scale * self.twist_direction_to_physical(twist)
 
     def twist_direction_to_physical(self, twist: FloatArray) -> FloatArray:
-        """A twist direction (vector, or columns) mapped by D, without the velocity scale."""
-        scale = self.row_scale if np.ndim(twist) == 1 else self.row_scale[:, None]
-        out = scale * twist
+        """A twist direction (vector, or columns) mapped by ``S^T D``, without the velocity scale."""
+        out = self.twist_map @ twist
         return np.where(np.abs(out) < 1e-14 * max(1.0, float(np.abs(out).max(initial=0.0))), 0.0, out) + 0.0
 
     def intensity_to_physical(self, c: FloatArray) -> FloatArray:
@@ -375,7 +392,7 @@ class Grasp:
         """Basis of the twists q_dot with W_n^T q_dot = 0 (physical units, unit length)."""
         ng = self.normalized()
         basis = null_space(ng.wrench_matrix.T, self.tolerances.rank)
-        phys = ng.row_scale[:, None] * basis
+        phys = ng.twist_map @ basis
         if phys.size:
             phys = phys / np.linalg.norm(phys, axis=0)
         return phys
@@ -393,28 +410,50 @@ class Grasp:
         cached = self.__dict__.get("_normalized")
         if cached is not None:
             return cached
-        n = normalize_arrays(self.wrench_matrix, self.external_wrench, self.hand_normal_velocity,
+        shift = np.eye(self.n_q)
+        center = None
+        if self.points is not None:
+            center = self.points.mean(axis=0)
+            ref = self.reference_point if self.reference_point is not None else np.zeros(self.dimension)
+            shift = wrench_shift(center - ref)
+        n = normalize_arrays(shift @ self.wrench_matrix, shift @ self.external_wrench, self.hand_normal_velocity,
                              length_scale=self._length_scale())
+        row_scale = n.row_scale[0]
         result = NormalizedGrasp(n.wrench_matrix[0], n.external_wrench[0], n.hand_normal_velocity[0],
                                  float(n.length_scale[0]), float(n.force_scale[0]), float(n.velocity_scale[0]),
-                                 n.row_scale[0])
+                                 row_scale, shift.T * row_scale[None, :], center)
         object.__setattr__(self, "_normalized", result)
         return result
+
+    def centered_arrays(self) -> tuple[FloatArray, FloatArray, FloatArray, float | None, FloatArray]:
+        """``(S W_n, S g_ext, J_n theta_dot, L, S)``: the grasp with moments about the centre of
+        :meth:`normalized` and its length scale, for the batch kernels
+        (``predict_motion_batch(W, g, b, length_scale=[L])`` gives twists about the centre; map
+        them back with ``S^T``). L is None in matrix form (the kernels then derive it from W).
+        """
+        ng = self.normalized()
+        shift = np.eye(self.n_q)
+        if ng.center is not None:
+            ref = self.reference_point if self.reference_point is not None else np.zeros(self.dimension)
+            shift = wrench_shift(ng.center - ref)
+        length = None if ng.center is None else ng.length_scale
+        return shift @ self.wrench_matrix, shift @ self.external_wrench, self.hand_normal_velocity, length, shift
 
     def _length_scale(self) -> float | None:
         """The characteristic length L of a grasp given by contact points (None in matrix
         form, whose L :func:`quasigrasp.normalization.normalize_arrays` derives from W).
 
-        The largest distance of a contact (or the centre of mass) from the reference point, so
-        that moments that are pure roundoff (normals through the reference point) stay
-        negligible; 1 when every contact is at the reference point.
+        The largest distance of a contact (or the centre of mass) from the contacts' centroid,
+        about which the normalised moments are taken (:meth:`normalized`), so that moments that
+        are pure roundoff (normals through one point) stay negligible; 1 when every contact is
+        at one point.
         """
         if self.points is None:
             return None
-        ref = self.reference_point if self.reference_point is not None else np.zeros(self.dimension)
-        dists = [np.linalg.norm(self.points - ref, axis=1).max()]
+        center = self.points.mean(axis=0)
+        dists = [np.linalg.norm(self.points - center, axis=1).max()]
         if self.gravity is not None:
-            dists.append(float(np.linalg.norm(self.gravity.center_of_mass - ref)))
+            dists.append(float(np.linalg.norm(self.gravity.center_of_mass - center)))
         length = float(max(dists))
         return length if length > 0.0 else 1.0
 

@@ -5,7 +5,7 @@ with independent computations written here with ``scipy.optimize.linprog`` (face
 for the uniqueness of q_dot, KKT checks of the forces), with the classical enumeration, the
 batch kernels, the fast engine, permuted contacts, rigidly moved and rescaled grasps.
 
-Tests marked ``xfail(strict=True)`` document bugs found in review.
+Tests marked ``regression`` document bugs found in review (then xfail) and since fixed.
 """
 
 from __future__ import annotations
@@ -96,9 +96,10 @@ def make(dim, pts, nrm, **kw):
 
 
 def batch_status(g):
-    length = [g.normalized().length_scale]
-    return predict_motion_batch(g.wrench_matrix[None], g.external_wrench[None], g.hand_normal_velocity[None],
-                                length_scale=length)
+    """The batch kernel on one grasp, as `quasigrasp batch --fast` calls it (moments about the
+    grasp's centre; the status does not depend on the point, twists come back with S^T)."""
+    w, gx, b, length, _ = g.centered_arrays()
+    return predict_motion_batch(w[None], gx[None], b[None], length_scale=None if length is None else [length])
 
 
 # ----------------------------------------------------------------------------- cross-checks that pass
@@ -108,9 +109,9 @@ def test_random_degenerate_grasps_agree_with_independent_methods(dim, seed, coun
     for _ in range(count):
         pts, nrm, hv, com, acc, _ = random_integer_grasp(rng, dim)
         g = make(dim, pts, nrm, gravity=qg.Gravity(1.5, com, acc), hand_velocity=hv)
-        length = g.normalized().length_scale
+        w_c, g_c, b_c, length, shift = g.centered_arrays()  # the oracle sees the normalised problem too
         m = qg.predict_motion(g)
-        ref, lo, hi = ref_status(g.wrench_matrix, g.external_wrench, g.hand_normal_velocity, length)
+        ref, lo, hi = ref_status(w_c, g_c, b_c, length)
         assert m.status.value == ref, (pts, nrm, hv, com, acc)
         assert qg.classical_motion(g).status.value == ref
         mb = batch_status(g)
@@ -122,11 +123,14 @@ def test_random_degenerate_grasps_agree_with_independent_methods(dim, seed, coun
             continue
         check_kkt(g, m)
         np.testing.assert_allclose(mp.object_velocity, m.object_velocity, atol=1e-7)
-        np.testing.assert_allclose(mb.object_velocity[0], m.object_velocity, atol=1e-7)
-        # q_dot lies in the independent optimal face box
-        assert np.all(m.object_velocity >= lo - 1e-6) and np.all(m.object_velocity <= hi + 1e-6)
+        # the oracle and the kernel work with twists about the grasp's centre: q_c = S^-T q
+        q_c = np.linalg.solve(shift.T, m.object_velocity)
         if m.status.value == "first_order_stable":
-            np.testing.assert_allclose(m.object_velocity, 0.5 * (lo + hi), atol=1e-6)
+            np.testing.assert_allclose(mb.object_velocity[0], q_c, atol=1e-7)
+        # q_dot lies in the independent optimal face box
+        assert np.all(q_c >= lo - 1e-6) and np.all(q_c <= hi + 1e-6)
+        if m.status.value == "first_order_stable":
+            np.testing.assert_allclose(q_c, 0.5 * (lo + hi), atol=1e-6)
             if force_indeterminacy(g, m).unique:
                 np.testing.assert_allclose(mp.contact_forces, m.contact_forces[perm], atol=1e-7)
 
@@ -189,11 +193,12 @@ def test_rigid_motion_and_units_do_not_change_answers(dim, seed, count):
         fc, fc2 = qg.form_closure(g), qg.form_closure(g2)
         assert fc.form_closure == fc2.form_closure
         assert abs(fc.measure - fc2.measure) <= 1e-7
-        length = [g2.normalized().length_scale]
-        assert bool(form_closure_batch(g2.wrench_matrix[None], length_scale=length)[0][0]) == fc.form_closure
+        w2, gx2, _, l2, _ = g2.centered_arrays()
+        length = None if l2 is None else [l2]
+        assert bool(form_closure_batch(w2[None], length_scale=length)[0][0]) == fc.form_closure
         sf = qg.strong_force_closure(g, per_contact=False).strong_force_closure
         assert qg.strong_force_closure(g2, per_contact=False).strong_force_closure == sf
-        sfb = strong_force_closure_batch(g2.wrench_matrix[None], g2.external_wrench[None], length_scale=length)
+        sfb = strong_force_closure_batch(w2[None], gx2[None], length_scale=length)
         assert bool(sfb[0][0]) == sf
         if m.status.value == "first_order_stable" and force_indeterminacy(g, m).unique:
             np.testing.assert_allclose(m2.contact_forces, f * m.contact_forces,
@@ -231,7 +236,9 @@ def test_form_closure_grasp_follows_a_rigid_hand_motion(dim, n_c):
             np.testing.assert_allclose(m.object_velocity, twist, rtol=1e-6, atol=1e-9 * np.abs(twist).max())
         mb = batch_status(g)
         assert mb.status_names()[0] == "first_order_stable"
-        np.testing.assert_allclose(mb.object_velocity[0], twist, rtol=1e-6, atol=1e-9 * np.abs(twist).max())
+        shift = g.centered_arrays()[4]  # the kernel's twist is about the grasp's centre
+        np.testing.assert_allclose(shift.T @ mb.object_velocity[0], twist, rtol=1e-6,
+                                   atol=1e-9 * np.abs(twist).max())
         done += 1
         if done == 3:
             break
@@ -359,17 +366,17 @@ def test_least_kinetic_energy_single_contact_analytic_and_unit_invariant():
         np.testing.assert_allclose(m.object_velocity, [0, unit / 3, 2 / 3], rtol=1e-9, atol=1e-12 * unit)
 
 
-# ----------------------------------------------------------------------------- bugs (xfail)
+# ----------------------------------------------------------------------------- bugs found and fixed
 def _com_velocity(q, ref, com):
     r = np.asarray(com) - np.asarray(ref)
     return np.array([q[0] - q[2] * r[1], q[1] + q[2] * r[0], q[2]])
 
 
-@pytest.mark.xfail(strict=True, reason=(
+@pytest.mark.regression(
     "far from the origin (2 m object at 1e7 m, size/distance 2e-7) predict_motion with the default "
     "HiGHS engine says 'indeterminate' with forces [8, 0, 6] instead of first_order_stable [4, 4, 6]; "
     "engine='fast' and classical_motion get it right: moments are not re-centred before normalisation, "
-    "so the equilibrium information sits below HiGHS's 1e-7 tolerances"))
+    "so the equilibrium information sits below HiGHS's 1e-7 tolerances")
 def test_far_translated_corner_grasp_is_stable():
     t = 1e7
     g = qg.Grasp.planar(np.array([[-1, 0], [1, 0], [-1, 1.0]]) + t, [[0, 1], [0, 1], [1, 0]],
@@ -380,9 +387,9 @@ def test_far_translated_corner_grasp_is_stable():
     np.testing.assert_allclose(m.contact_forces, [4, 4, 6], rtol=1e-6)
 
 
-@pytest.mark.xfail(strict=True, reason=(
+@pytest.mark.regression(
     "two contacts (4 mm apart) 1e4 m from the origin cannot balance a tilted weight: expected 'unstable' "
-    "(fast engine, batch and classical say so), predict_motion (HiGHS) says 'indeterminate'"))
+    "(fast engine, batch and classical say so), predict_motion (HiGHS) says 'indeterminate'")
 def test_far_translated_two_contacts_unstable():
     t = 1e4
     p = np.array([[0.0, -2.0], [1.0, 2.0]]) * 1e-3 + t
@@ -392,24 +399,24 @@ def test_far_translated_two_contacts_unstable():
     assert qg.predict_motion(g).status.value == "unstable"
 
 
-@pytest.mark.xfail(strict=True, reason=(
+@pytest.mark.regression(
     "spatial grasp of mm size 1e4 m from the origin: squeezable_contacts (HiGHS) finds a positive null "
     "vector of W_n that does not exist (antiparallel normals 3 mm apart make a couple), so "
-    "strong_force_closure says True; the same grasp at the origin, and strong_force_closure_batch, say False"))
+    "strong_force_closure says True; the same grasp at the origin, and strong_force_closure_batch, say False")
 def test_far_translated_strong_force_closure():
     t = 1e4
     p = np.c_[np.array([[1.0, 0.0], [-2.0, 2.0], [-1.0, -1.0]]), np.zeros(3)] * 1e-3 + t
     g = qg.Grasp.spatial(p, [[-1, 0, 0], [0, 1, 0], [0, -1, 0]],
                          gravity=qg.Gravity(1.0, np.array([-1, 1.0, 0]) * 1e-3 + t, [1.0, 2.0, 0]))
-    length = [g.normalized().length_scale]
-    assert not strong_force_closure_batch(g.wrench_matrix[None], g.external_wrench[None], length_scale=length)[0][0]
+    w, gx, _, length, _ = g.centered_arrays()
+    assert not strong_force_closure_batch(w[None], gx[None], length_scale=[length])[0][0]
     assert not qg.strong_force_closure(g, per_contact=False).strong_force_closure
 
 
-@pytest.mark.xfail(strict=True, reason=(
+@pytest.mark.regression(
     "least-kinetic-energy tie-break loses accuracy with a far reference point: at reference (1e6, 0) the "
     "COM velocity of a 1 m object is off by ~6e-5 relative (1.5e-2 at 1e7): the metric D M D is "
-    "ill-conditioned (cond ~ L^2) and least_norm_on_face Cholesky/QR-solves it directly"))
+    "ill-conditioned (cond ~ L^2) and least_norm_on_face Cholesky/QR-solves it directly")
 def test_least_kinetic_energy_far_reference_point():
     ref = np.array([1e6, 0.0])
     g = qg.Grasp.planar([[1.0, 0.0]], [[0, 1]], gravity=qg.Gravity(1.0, [0, 0], [0, 0], inertia=0.5),

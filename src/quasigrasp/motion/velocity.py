@@ -280,14 +280,23 @@ def predict_motion(grasp: Grasp, engine: str = "highs", tie_break: str = "auto")
         used = "least_norm"
         mass = grasp.mass_matrix
         if tie_break in ("auto", "kinetic_energy") and mass is not None:
-            scale = ng.velocity_scale * ng.row_scale
-            metric = scale[:, None] * mass * scale[None, :]
+            # kinetic energy does not depend on the point twists are taken about: take them
+            # about the normalisation's centre, where the mass matrix is well conditioned
+            assert grasp.gravity is not None
+            if ng.center is not None:
+                mass = grasp.gravity.mass_matrix(ng.center)
+                assert mass is not None
+                scale = ng.velocity_scale * ng.row_scale
+                metric = scale[:, None] * mass * scale[None, :]
+            else:
+                t = ng.velocity_scale * ng.twist_map
+                metric = t.T @ mass @ t
             used = "least_kinetic_energy"
         elif tie_break == "kinetic_energy":
             raise GraspInputError("tie_break", "kinetic_energy needs gravity with mass and inertia (gravity.inertia)")
-        else:
-            scale = ng.velocity_scale * ng.row_scale
-            metric = np.diag(scale**2)
+        else:  # the Euclidean norm of q_dot about the grasp's reference point (SPEC)
+            t = ng.velocity_scale * ng.twist_map
+            metric = t.T @ t
         x_rep = None
         if tie_break != "lp":
             x_rep = least_norm_on_face(a_p, b[positive], a[~positive], b[~positive], metric, tol.rank)
