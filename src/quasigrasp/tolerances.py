@@ -1,9 +1,10 @@
 """The one tolerance policy of quasigrasp.
 
 Every analysis works on a *normalised* copy of the grasp (see
-:meth:`quasigrasp.grasp.Grasp.normalized`): moments are divided by a characteristic
-length ``L`` of the grasp, wrenches by a force scale ``F`` and the hand's normal
-velocities by a velocity scale ``V``. A grasp given in millimetres and kilonewtons and the
+:meth:`quasigrasp.grasp.Grasp.normalized`): moments are taken about the contacts' centroid
+and divided by a characteristic length ``L`` of the grasp (the largest distance of a
+contact or the centre of mass from that centroid), wrenches by a force scale ``F`` and the
+hand's normal velocities by a velocity scale ``V``. A grasp given in millimetres and kilonewtons and the
 same grasp in metres and newtons therefore give the same normalised problem, and the
 absolute tolerances below apply to numbers of order one.
 
