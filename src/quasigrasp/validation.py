@@ -22,6 +22,7 @@ from numpy.typing import NDArray
 __all__ = [
     "GraspInputError",
     "as_matrix",
+    "as_number",
     "as_positive_number",
     "as_vector",
     "check_keys",
@@ -123,8 +124,14 @@ def as_matrix(
     return arr
 
 
-def as_positive_number(value: Any, field: str) -> float:
-    """A finite number > 0."""
+def as_number(value: Any, field: str) -> float:
+    """A finite number of magnitude at most ``MAX_MAGNITUDE`` (booleans are not numbers).
+
+    >>> as_number(True, "time")
+    Traceback (most recent call last):
+    ...
+    quasigrasp.validation.GraspInputError: time: expected a number, got bool
+    """
     if isinstance(value, bool) or not isinstance(value, int | float | np.integer | np.floating):
         raise GraspInputError(field, f"expected a number, got {type(value).__name__}")
     try:
@@ -133,8 +140,14 @@ def as_positive_number(value: Any, field: str) -> float:
         raise GraspInputError(field, "is not finite") from None
     if not math.isfinite(x):
         raise GraspInputError(field, "is not finite")
-    if x > MAX_MAGNITUDE:
-        raise GraspInputError(field, f"is above {MAX_MAGNITUDE:g}")
+    if abs(x) > MAX_MAGNITUDE:
+        raise GraspInputError(field, f"has magnitude above {MAX_MAGNITUDE:g}")
+    return x
+
+
+def as_positive_number(value: Any, field: str) -> float:
+    """A finite number > 0."""
+    x = as_number(value, field)
     if x <= 0.0:
         raise GraspInputError(field, f"must be positive, got {x:g}")
     return x

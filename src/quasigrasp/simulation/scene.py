@@ -45,7 +45,7 @@ from numpy.typing import NDArray
 
 from ..geometry.polygon import ConvexPolygon, as_pose
 from ..hand.chain import Finger, Palm, PlanarHand
-from ..validation import MAX_MAGNITUDE, GraspInputError, as_matrix, as_positive_number, as_vector, check_keys
+from ..validation import GraspInputError, as_matrix, as_number, as_positive_number, as_vector, check_keys
 
 __all__ = [
     "DEFAULT_SCENE_TOLERANCE",
@@ -170,17 +170,7 @@ class Scene:
 
 # ------------------------------------------------------------------------------------ parsing
 def _number(value: Any, field: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, int | float):
-        raise GraspInputError(field, f"expected a number, got {type(value).__name__}")
-    try:
-        x = float(value)
-    except OverflowError:
-        raise GraspInputError(field, "is not finite") from None
-    if not math.isfinite(x):
-        raise GraspInputError(field, "is not finite")
-    if abs(x) > MAX_MAGNITUDE:
-        raise GraspInputError(field, f"has magnitude above {MAX_MAGNITUDE:g}")
-    return x
+    return as_number(value, field)
 
 
 def _object(d: Any) -> tuple[ConvexPolygon, float, float | None, FloatArray]:
