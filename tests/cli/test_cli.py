@@ -117,6 +117,12 @@ def test_paper_reproduces_tables(capsys: pytest.CaptureFixture[str]) -> None:
     assert "Table I" in out and "Table II" in out
     assert "DIFFERS" not in out
     assert out.count(" ok") >= 18
+    # Fig. 5: a small finite rotation raises the centre of gravity (higher-order stable);
+    # Fig. 4: translation along the palm is neutral even to second order
+    fig5 = out[out.index("Fig. 5: V with"):out.index("Fig. 5 variant")]
+    assert "higher_order_stable" in fig5
+    fig4 = out[out.index("Fig. 4:"):out.index("Fig. 5: V with")]
+    assert "unresolved" in fig4
 
 
 def test_batch_keeps_good_records(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:

@@ -42,7 +42,7 @@ def _table_two_text() -> str:
                  body, title="Table II: detecting strong force closure (Example 2)")
 
 
-def _situation(title: str, grasp_text: str, grasp) -> str:  # type: ignore[no-untyped-def]
+def _situation(title: str, grasp_text: str, grasp, higher_order: bool = False) -> str:  # type: ignore[no-untyped-def]
     m = predict_motion(grasp)
     fa = force_indeterminacy(grasp, m)
     rows = [["status", m.status.value]]
@@ -57,6 +57,12 @@ def _situation(title: str, grasp_text: str, grasp) -> str:  # type: ignore[no-un
                  ["Corollary 5.2 (g_ext _|_ left null space of W_ac)", m.corollary_5_2],
                  ["Corollary 5.3 (active contacts independent => forces unique)",
                   f"{fmt(m.active_independent)}; forces unique: {fmt(fa.unique)}"]]
+        if higher_order and m.status.value == "indeterminate":
+            from ..simulation.stability import resolve_indeterminate
+
+            ho = resolve_indeterminate(grasp, m, model="object_faces")
+            rows.append(["second order (flat object faces on the contacts)",
+                         f"{ho.resolution}; potential-energy Hessian eigenvalues {fmt_vec(ho.eigenvalues)}"])
     else:
         rows += [["Theorem 4 (unstable)", m.status.value == "unstable"]]
         if m.unstable_twist is not None:
@@ -68,9 +74,9 @@ def paper_report(quick: bool = True) -> str:
     """Everything ``quasigrasp paper`` prints."""
     parts = [_table_one_text(), _table_two_text()]
     parts.append(_situation("Fig. 4: box on a palm perpendicular to gravity", "finger pushes left at 0.1",
-                            figure_four()))
+                            figure_four(), higher_order=True))
     parts.append(_situation("Fig. 5: V with the centre of gravity below the normals' intersection",
-                            "COG at (0, 0.5), normals meet at (0, 1)", figure_five(0.0)))
+                            "COG at (0, 0.5), normals meet at (0, 1)", figure_five(0.0), higher_order=True))
     parts.append(_situation("Fig. 5 variant: centre of gravity beside the intersection",
                             "COG at (0.2, 0.5)", figure_five(0.2)))
     optional = (("quasigrasp.experiment", "experiment_summary"), ("quasigrasp.simulation.study", "study_summary"))
