@@ -160,3 +160,20 @@ def test_api_rejects_non_grasps_naming_the_argument(name: str) -> None:
     # a grasp file's dictionary is accepted
     d = dict(GOOD)
     assert getattr(qg, name)(d) is not None
+
+
+def test_analyze_second_order(capsys: pytest.CaptureFixture[str]) -> None:
+    code, out, _ = run(["analyze", str(EXAMPLES / "figure5_v_groove.json"), "--json", "--second-order",
+                        "object_faces"], capsys)
+    assert code == 0
+    d = json.loads(out)
+    assert d["motion"]["status"] == "indeterminate"
+    assert d["second_order"]["resolution"] == "higher_order_stable"
+    assert min(d["second_order"]["eigenvalues"]) > 0
+    code, out, _ = run(["analyze", str(EXAMPLES / "figure4_palm.json"), "--json", "--second-order",
+                        "object_faces"], capsys)
+    assert json.loads(out)["second_order"]["resolution"] == "unresolved"  # neutral: the box may slide
+    code, out, _ = run(["analyze", str(EXAMPLES / "table1_alpha_1.2.json"), "--json"], capsys)
+    assert json.loads(out)["second_order"] is None
+    code, _, err = run(["analyze", str(EXAMPLES / "table1_alpha_1.2.json"), "--second-order", "guess"], capsys)
+    assert code == 2 and err.count("\n") == 1

@@ -57,6 +57,10 @@ def render_report(result: GraspAnalysis, name: str = "") -> str:
         rows.append(["falling twist", fmt_vec(mo.unstable_twist)])
     if mo.crushing_intensities is not None:
         rows.append(["crushing intensities", fmt_vec(mo.crushing_intensities)])
+    if result.second_order is not None:
+        ho = result.second_order
+        rows.append(["second order", ho if isinstance(ho, str) else
+                     f"{ho.resolution} (Hessian eigenvalues {fmt_vec(ho.eigenvalues)})"])
     if mo.message:
         rows.append(["note", mo.message])
     out.append(table(["motion (eq 13, 3', 15)", ""], rows))
@@ -82,10 +86,13 @@ def render_report(result: GraspAnalysis, name: str = "") -> str:
               help="LP engine.")
 @click.option("--tie-break", type=click.Choice(["auto", "kinetic_energy", "norm", "lp"]), default="auto",
               show_default=True, help="Which q_dot to report when it is not unique.")
-def analyze(file: str, as_json: bool, engine: str, tie_break: str) -> None:
+@click.option("--second-order", type=click.Choice(["object_faces", "hand_faces"]), default=None,
+              help="For an indeterminate velocity, check the potential energy to second order, the contacts "
+                   "being flat object faces on hand points (object_faces) or object vertices on flat hand faces.")
+def analyze(file: str, as_json: bool, engine: str, tie_break: str, second_order: str | None) -> None:
     """Closure, motion, contact modes and forces of the grasp in FILE (JSON or YAML)."""
     grasp = load_grasp(file)
-    result = run_analysis(grasp, engine=engine, tie_break=tie_break)
+    result = run_analysis(grasp, engine=engine, tie_break=tie_break, second_order=second_order)
     if as_json:
         click.echo(json.dumps(result.to_dict(), indent=2, allow_nan=False, default=_json_default))
     else:
