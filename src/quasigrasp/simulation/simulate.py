@@ -59,6 +59,7 @@ __all__ = ["integrate_twist", "resolve_ambiguous", "simulate"]
 FloatArray = NDArray[np.float64]
 
 _MAX_HALVINGS = 6
+_MAX_TURN_PER_STEP = 0.05  # radians
 _MAX_BISECTIONS = 40
 
 
@@ -248,6 +249,11 @@ class _Simulator:
                 break
             assert m is not None and m.object_velocity is not None
             dt = min(scene.step_size, scene.next_waypoint_time(t) - t, scene.end_time - t)
+            # a fast-turning object (a wedge amplifies the hand's speed) turns at most a few
+            # hundredths of a radian per step, so that the projection stays in its basin
+            spin = abs(float(m.object_velocity[2]))
+            if spin > 0.0:
+                dt = min(dt, _MAX_TURN_PER_STEP / spin)
             stepped = self.advance(t, q, m.object_velocity, a, hand, theta, dt)
             if stepped is None:
                 outcome, message = "error", f"t = {t:.6g}: the maintained contacts could not be kept closed"
