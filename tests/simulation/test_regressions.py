@@ -16,3 +16,15 @@ def test_link_closing_on_a_sharp_vertex_does_not_stall() -> None:
     scenes = [random_scene(rng, 20, max_tilt=0.25) for _ in range(8)]
     result = simulate(scenes[7])
     assert result.outcome != "error", result.message
+
+
+def test_wedged_object_is_reported_as_ejected() -> None:
+    # the fourth draw of seed 0 (30 steps): two fingertips close on a wedge-shaped polygon; the
+    # quasi-static forces and speed grow without bound and the object is squeezed out
+    rng = np.random.default_rng(0)
+    scenes = [random_scene(rng, 30, max_tilt=0.25) for _ in range(4)]
+    result = simulate(scenes[3])
+    assert result.outcome == "ejected", result.message
+    last = result.steps[-1]
+    weight = 1.0 * 9.81
+    assert last.contact_forces is not None and float(last.contact_forces.max()) > 10 * weight

@@ -23,7 +23,7 @@ def test_small_study_counts_add_up() -> None:
     d = json.loads(json.dumps(r.to_dict()))
     assert d["fraction_indeterminate"] == r.fraction_indeterminate and d["paper_fraction"] == 0.05
     # every run ends with one of the documented outcomes
-    assert set(r.outcome_counts) <= {"completed", "unstable", "infeasible", "lost", "error"}
+    assert set(r.outcome_counts) <= {"completed", "unstable", "infeasible", "lost", "ejected", "error"}
 
 
 def test_study_is_reproducible() -> None:

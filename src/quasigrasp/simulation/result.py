@@ -72,7 +72,9 @@ class SimulationResult:
 
     ``outcome``: "completed" (end of the trajectory), "unstable" (Theorem 4: the object
     falls), "infeasible" (the hand would crush the object), "lost" (no contact left and
-    gravity acting: the object falls free), or "error" (with ``message``).
+    gravity acting: the object falls free), "ejected" (wedged out between the contacts:
+    the contact forces and the object's speed grow without bound, a step can no longer keep
+    the contacts closed, and dynamics take over), or "error" (with ``message``).
     ``indeterminate_steps`` counts the first-order indeterminate steps, of which
     ``resolved_steps`` were settled by the local potential-energy check.
     """

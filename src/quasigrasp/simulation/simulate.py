@@ -60,6 +60,7 @@ FloatArray = NDArray[np.float64]
 
 _MAX_HALVINGS = 6
 _MAX_TURN_PER_STEP = 0.05  # radians
+_EJECTION_FORCE_RATIO = 10.0  # a failed step under forces this many times the weight: a wedge ejects the object
 _MAX_BISECTIONS = 40
 
 
@@ -260,9 +261,11 @@ class _Simulator:
                 weight = self.scene.mass * float(np.linalg.norm(self.scene.gravity))
                 if m.contact_forces is not None and weight > 0.0:
                     ratio = float(np.max(m.contact_forces)) / weight
-                    if ratio > 10.0:
-                        message += (f" (the object is being wedged out between the contacts: the largest contact "
-                                    f"force is {ratio:.0f} times its weight)")
+                    if ratio > _EJECTION_FORCE_RATIO:
+                        outcome = "ejected"
+                        message = (f"t = {t:.6g}: the object is wedged out between the contacts (the largest contact "
+                                   f"force is {ratio:.0f} times its weight and its speed grows without bound: "
+                                   "dynamics take over)")
                 break
             t, q = stepped
             if scene.end_time - t < 1e-9 * max(1.0, scene.end_time - scene.start_time):
