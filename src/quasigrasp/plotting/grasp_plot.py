@@ -281,17 +281,7 @@ def _plot_planar(
         hull_only = True
 
     # the extent of the picture
-    cloud = [ref[None, :]]
-    if outline is not None:
-        cloud.append(outline)
-    if grasp.points is not None:
-        cloud.append(np.asarray(grasp.points, float))
-    com = None if grasp.gravity is None else np.asarray(grasp.gravity.center_of_mass, float)
-    if com is not None:
-        cloud.append(com[None, :])
-    pts = np.vstack(cloud)
-    lo, hi = pts.min(axis=0), pts.max(axis=0)
-    size = float(np.linalg.norm(hi - lo)) or 1.0
+    cloud, lo, hi, size, com = _extent(grasp, ref, outline)
     centre = 0.5 * (lo + hi)
     arrow_length = 0.25 * size
 
@@ -412,10 +402,14 @@ def _plot_planar(
     )
 
 
-# ------------------------------------------------------------------------------ spatial
-def _plot_spatial(grasp: Grasp, motion: MotionResult | None, ax: Any, title: str) -> PlotData:
-    ref = np.zeros(3) if grasp.reference_point is None else np.asarray(grasp.reference_point, float)
+def _extent(grasp: Grasp, ref: FloatArray, outline: FloatArray | None
+            ) -> tuple[list[FloatArray], FloatArray, FloatArray, float, FloatArray | None]:
+    """The points a picture must show (the reference point, the outline, the contacts, the
+    centre of mass; the caller appends arrows to the list), their bounding box (lo, hi), its
+    diagonal, and the centre of mass."""
     cloud = [ref[None, :]]
+    if outline is not None:
+        cloud.append(outline)
     if grasp.points is not None:
         cloud.append(np.asarray(grasp.points, float))
     com = None if grasp.gravity is None else np.asarray(grasp.gravity.center_of_mass, float)
@@ -423,7 +417,13 @@ def _plot_spatial(grasp: Grasp, motion: MotionResult | None, ax: Any, title: str
         cloud.append(com[None, :])
     pts = np.vstack(cloud)
     lo, hi = pts.min(axis=0), pts.max(axis=0)
-    size = float(np.linalg.norm(hi - lo)) or 1.0
+    return cloud, lo, hi, float(np.linalg.norm(hi - lo)) or 1.0, com
+
+
+# ------------------------------------------------------------------------------ spatial
+def _plot_spatial(grasp: Grasp, motion: MotionResult | None, ax: Any, title: str) -> PlotData:
+    ref = np.zeros(3) if grasp.reference_point is None else np.asarray(grasp.reference_point, float)
+    cloud, lo, hi, size, com = _extent(grasp, ref, None)
     arrow_length = 0.25 * size
 
     bases, vectors, scaled, force_scale = _contact_arrows(grasp, motion, arrow_length)
