@@ -231,10 +231,12 @@ def test_fallback_path_matches_reference(monkeypatch: pytest.MonkeyPatch) -> Non
     fc, d = bk.form_closure_batch(w)
     sfc, obj = bk.strong_force_closure_batch(w, g)
 
-    def trouble(*args: object) -> int:
-        return 0
+    def trouble(*args: object) -> None:  # leaves every status at 9 (numerical trouble)
+        return None
 
-    monkeypatch.setattr(bk, "_kernels", lambda: (trouble, trouble, trouble))
+    monkeypatch.setattr(bk.core_motion, "motion_batch", trouble)
+    monkeypatch.setattr(bk.core_closure, "form_closure_batch", trouble)
+    monkeypatch.setattr(bk.core_closure, "strong_force_batch", trouble)
     slow = bk.predict_motion_batch(w, g, b)
     assert slow.fallback.all() and np.array_equal(slow.status, fast.status)
     ok = fast.status <= 1

@@ -16,7 +16,7 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-__all__ = ["NormalizedArrays", "normalize_arrays"]
+__all__ = ["NormalizedArrays", "drop_roundoff", "normalize_arrays"]
 
 FloatArray = NDArray[np.float64]
 
@@ -36,6 +36,17 @@ class NormalizedArrays(NamedTuple):
     force_scale: FloatArray  # (B,)  F
     velocity_scale: FloatArray  # (B,)  V
     row_scale: FloatArray  # (B, n_q)  diagonal of D
+
+
+def drop_roundoff(twists: FloatArray, axis: int | None = None, rtol: float = 1e-14) -> FloatArray:
+    """``twists`` with entries below ``rtol`` times the largest (at least 1; along ``axis``, or of
+    the whole array) set to exactly 0: the roundoff of mapping a normalised twist back.
+
+    >>> drop_roundoff(np.array([1.0, 3e-17])).tolist()
+    [1.0, 0.0]
+    """
+    big = np.maximum(1.0, np.nanmax(np.abs(twists), axis=axis, initial=0.0, keepdims=axis is not None))
+    return np.where(np.abs(twists) < rtol * big, 0.0, twists) + 0.0
 
 
 def normalize_arrays(

@@ -17,7 +17,23 @@ absolute tolerances below apply to numbers of order one.
                        intensity c_i, a null-space intensity. Table I's d = 9.6e-5 at
                        alpha = 1.5707 is well above it.
 ``optimality``         objective differences below this (relative to 1 + |objective|) are ties.
+``equilibrium``        a residual ``|W c + g|`` (normalised) at most ``max(feasibility, this)``
+                       is equilibrium (Theorem 3's ``c_row``); also the bound on ``|N^T g|``
+                       of Corollary 5.2 and on the violation of a face's inequalities by
+                       the least-norm point.
+``pinv_cutoff``        singular values below this times sigma_max are dropped in ``W^+``
+                       (numpy's ``pinv`` default).
+``roundoff``           reported numbers below this (relative) are printed as exactly 0, and a
+                       least-distance program whose residual is below it is infeasible.
+``bland_after``        consecutive degenerate pivots of the dense simplex before Bland's rule.
+``iteration_base``,    the dense simplex stops after ``base + per_variable * (m + n)``
+``iterations_per_      iterations (then HiGHS takes over).
+variable``
 =====================  =======================================================================
+
+Inside the compiled core the tolerances travel as the array :meth:`Tolerances.as_array`,
+indexed by the constants ``RANK``, ``FEASIBILITY``, ``POSITIVE``, ``OPTIMALITY``,
+``EQUILIBRIUM``, ``PINV_CUTOFF`` and ``ROUNDOFF`` of this module.
 
 >>> DEFAULT_TOLERANCES.positive
 1e-09
@@ -27,7 +43,13 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-__all__ = ["DEFAULT_TOLERANCES", "Tolerances"]
+import numpy as np
+
+__all__ = ["DEFAULT_TOLERANCES", "EQUILIBRIUM", "FEASIBILITY", "OPTIMALITY", "PINV_CUTOFF", "POSITIVE", "RANK",
+           "ROUNDOFF", "Tolerances"]
+
+RANK, FEASIBILITY, POSITIVE, OPTIMALITY, EQUILIBRIUM, PINV_CUTOFF, ROUNDOFF = range(7)
+_FLOATS = ("rank", "feasibility", "positive", "optimality", "equilibrium", "pinv_cutoff", "roundoff")
 
 
 @dataclass(frozen=True, slots=True)
@@ -38,12 +60,30 @@ class Tolerances:
     feasibility: float = 1e-9
     positive: float = 1e-9
     optimality: float = 1e-9
+    equilibrium: float = 1e-7
+    pinv_cutoff: float = 1e-15
+    roundoff: float = 1e-12
+    bland_after: int = 20
+    iteration_base: int = 200
+    iterations_per_variable: int = 50
 
     def __post_init__(self) -> None:
-        for name in ("rank", "feasibility", "positive", "optimality"):
+        for name in _FLOATS:
             value = getattr(self, name)
-            if not (isinstance(value, float | int) and 0.0 < float(value) < 1.0):
+            if isinstance(value, bool) or not (isinstance(value, float | int) and 0.0 < float(value) < 1.0):
                 raise ValueError(f"tolerances.{name} must be a number in (0, 1), got {value!r}")
+        for name in ("bland_after", "iteration_base", "iterations_per_variable"):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, int) or not 0 <= value <= 10**6:
+                raise ValueError(f"tolerances.{name} must be an integer in [0, 1e6], got {value!r}")
+
+    def as_array(self) -> np.ndarray:
+        """The float tolerances as the array the compiled core takes (indices of this module).
+
+        >>> float(DEFAULT_TOLERANCES.as_array()[RANK])
+        1e-09
+        """
+        return np.array([getattr(self, name) for name in _FLOATS])
 
 
 DEFAULT_TOLERANCES = Tolerances()

@@ -464,11 +464,12 @@ def _run_python(code: str) -> str:
 
 def test_import_does_not_compile() -> None:
     out = _run_python("""
-        import quasigrasp.lp.fast as f
-        from quasigrasp.lp import _simplex as s
-        print(len(s.solve_one.signatures), len(s.solve_batch.signatures))
+        import sys
+        import quasigrasp, quasigrasp.lp.fast, quasigrasp.batch_kernels
+        from quasigrasp.core import jit
+        print(jit.is_active(), "numba" in sys.modules)
     """)
-    assert out == "0 0"
+    assert out == "False False"
 
 
 def test_works_without_numba() -> None:

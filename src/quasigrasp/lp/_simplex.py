@@ -25,29 +25,15 @@ conventions of :mod:`.problem` (``c = A^T y + z``, ``y_i >= 0`` at a row's lower
 Status codes of the kernels (see :data:`STATUS_NAMES`): 0 optimal, 1 infeasible,
 2 unbounded, 3 iteration limit, 4 singular basis / numerical trouble.
 
-Importing this module compiles nothing: the kernels are compiled (or loaded from numba's
-on-disk cache) on their first call. Without numba the decorators are the identity and the
-kernels run as (slow) pure Python; :mod:`.fast` then does not use them.
+The kernels are core functions (:mod:`quasigrasp.core.jit`): importing this module compiles
+nothing, and they are compiled with the rest of the core on the first compiled call.
 """
 
 from __future__ import annotations
 
-from typing import Any
-
 import numpy as np
 
-try:  # pragma: no cover - exercised by whichever environment runs the tests
-    from numba import njit
-
-    HAVE_NUMBA = True
-except ImportError:  # pragma: no cover
-    HAVE_NUMBA = False
-
-    def njit(*args: Any, **kwargs: Any) -> Any:  # type: ignore[no-redef]
-        """Identity stand-in for :func:`numba.njit` when numba is missing."""
-        if len(args) == 1 and callable(args[0]) and not kwargs:
-            return args[0]
-        return lambda f: f
+from ..core.jit import HAVE_NUMBA, jit
 
 
 __all__ = [
@@ -90,7 +76,7 @@ _FREE = 2
 _BASIC = 3
 
 
-@njit(cache=True)
+@jit
 def _refactor(A: np.ndarray, head: np.ndarray, binv: np.ndarray, work: np.ndarray) -> bool:
     """Invert the basis matrix (columns ``head`` of ``[A -I]``) into ``binv``; False if singular."""
     m, n = A.shape
@@ -135,7 +121,7 @@ def _refactor(A: np.ndarray, head: np.ndarray, binv: np.ndarray, work: np.ndarra
     return True
 
 
-@njit(cache=True)
+@jit
 def _basic_values(
     A: np.ndarray, head: np.ndarray, state: np.ndarray, val: np.ndarray, binv: np.ndarray,
     rhs: np.ndarray,
@@ -160,7 +146,7 @@ def _basic_values(
         val[head[r]] = s
 
 
-@njit(cache=True)
+@jit
 def _accurate(
     at: np.ndarray, head: np.ndarray, val: np.ndarray, cb: np.ndarray, y: np.ndarray,
 ) -> bool:
@@ -196,7 +182,7 @@ def _accurate(
     return True
 
 
-@njit(cache=True)
+@jit
 def _core(
     c: np.ndarray, A: np.ndarray, rl: np.ndarray, ru: np.ndarray, cl: np.ndarray,
     cu: np.ndarray, x_out: np.ndarray, y_out: np.ndarray, z_out: np.ndarray,
@@ -517,7 +503,7 @@ def _core(
     return OPTIMAL, it
 
 
-@njit(cache=True)
+@jit
 def solve_one(
     c: np.ndarray, A: np.ndarray, rl: np.ndarray, ru: np.ndarray, cl: np.ndarray,
     cu: np.ndarray, max_iter: int, bland_after: int,
@@ -546,7 +532,7 @@ def solve_one(
     return status, it, x, yo, z, head
 
 
-@njit(cache=True)
+@jit
 def solve_batch(
     c: np.ndarray, A: np.ndarray, rl: np.ndarray, ru: np.ndarray, cl: np.ndarray,
     cu: np.ndarray, status: np.ndarray, iters: np.ndarray, x: np.ndarray, yo: np.ndarray,

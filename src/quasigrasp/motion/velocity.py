@@ -27,10 +27,11 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
-from ..grasp import Grasp, as_grasp, null_space, numerical_rank
-from ..lp import LinearProgram, LPStatus, solve
+from ..core import motion as core
+from ..core.jit import interpreted, resolve_engine
+from ..grasp import Grasp, NormalizedGrasp, as_grasp
+from ..lp import LinearProgram
 from ..validation import GraspInputError
-from .least_norm import least_norm_on_face
 
 __all__ = ["MotionResult", "MotionStatus", "predict_motion", "velocity_formulation_lp"]
 
@@ -116,83 +117,52 @@ class MotionResult:
 
 
 def velocity_formulation_lp(w: FloatArray, g: FloatArray, b: FloatArray) -> LinearProgram:
-    """(13), (3'): ``min -g^T x  s.t.  W^T x >= b``, x free."""
-    return LinearProgram(-g, w.T, b, np.full(w.shape[1], np.inf))
+    """(13), (3'): ``min -g^T x  s.t.  W^T x >= b``, x free (:func:`quasigrasp.core.motion.velocity_formulation`)."""
+    return LinearProgram(*interpreted(core.velocity_formulation)(w, g, b))
 
 
-def _slack_tolerance(a: FloatArray, x: FloatArray, b: FloatArray, tol: float) -> FloatArray:
-    return tol * (1.0 + np.abs(a) @ np.abs(x) + np.abs(b))
+def tie_break_factor(grasp: Grasp, ng: NormalizedGrasp, tie_break: str) -> tuple[FloatArray, str]:
+    """R with ``||R x||`` the tie-break's norm of a normalised twist x, and the tie-break's name.
 
-
-def _cone_is_trivial(a_p: FloatArray, a_z: FloatArray, engine: str, tol: float) -> bool:
-    """Is ``{d : a_p d = 0, a_z d >= 0}`` only {0}? (Given rank([a_p; a_z]) = n.)"""
-    if a_z.shape[0] == 0:
-        return True
-    n = a_z.shape[1]
-    k = a_z.shape[0]
-    # variables (d, s):  a_p d = 0,  a_z d - s = 0,  0 <= s <= 1;  max 1^T s
-    a = np.vstack([np.hstack([a_p, np.zeros((a_p.shape[0], k))]), np.hstack([a_z, -np.eye(k)])])
-    rows = a.shape[0]
-    cost = np.concatenate([np.zeros(n), -np.ones(k)])
-    col_lower = np.concatenate([np.full(n, -np.inf), np.zeros(k)])
-    col_upper = np.concatenate([np.full(n, np.inf), np.ones(k)])
-    sol = solve(LinearProgram(cost, a, np.zeros(rows), np.zeros(rows), col_lower, col_upper), engine)
-    if sol.status is not LPStatus.OPTIMAL:
-        raise RuntimeError(f"uniqueness LP: solver returned {sol.status.value} {sol.message}")
-    return -sol.objective <= tol
-
-
-def _largest_dual_support(w: FloatArray, g: FloatArray, b: FloatArray, z: float, engine: str,
-                          tol: float) -> NDArray[np.bool_]:
-    """Contacts with a positive intensity in some optimal c of the force formulation.
-
-    Homogenised so that the optimal set becomes a cone: ``max 1^T t  s.t.  W c = -g lam,
-    b^T c = z lam, c - t >= 0, 0 <= t <= 1, lam >= 1``; at the optimum t is the indicator
-    of the largest support (a sum of optimal solutions is one, after scaling).
+    Least kinetic energy (``R^T R`` the mass matrix, taken about the normalisation's centre where it
+    is well conditioned: the energy does not depend on that point) when the grasp knows its
+    inertia and ``tie_break`` allows it; else the Euclidean norm of q_dot about the reference point.
     """
+    if tie_break in ("auto", "kinetic_energy") and grasp.gravity is not None and grasp.gravity.inertia is not None:
+        if ng.center is not None:
+            mass = grasp.gravity.mass_matrix(ng.center)
+            assert mass is not None
+            scale = ng.velocity_scale * ng.row_scale
+            return np.linalg.cholesky(mass).T * scale[None, :], "least_kinetic_energy"
+        mass = grasp.mass_matrix
+        assert mass is not None
+        return np.linalg.cholesky(mass).T @ (ng.velocity_scale * ng.twist_map), "least_kinetic_energy"
+    if tie_break == "kinetic_energy":
+        raise GraspInputError("tie_break", "kinetic_energy needs gravity with mass and inertia (gravity.inertia)")
+    return np.ascontiguousarray(ng.velocity_scale * ng.twist_map), "least_norm"
+
+
+def run_core_motion(w: FloatArray, g: FloatArray, b: FloatArray, r_factor: FloatArray, tols: FloatArray,
+                    engine: str, extras: bool, tie_break_lp: bool) -> tuple[int, tuple[FloatArray, ...]]:
+    """:func:`quasigrasp.core.motion.motion_single` on ``engine`` ("fast" or "highs"), HiGHS taking
+    over after numerical trouble of the compiled engine; ``(status, outputs)``."""
     n_q, n_c = w.shape
-    # variables (c, t, lam)
-    top = np.hstack([w, np.zeros((n_q, n_c)), g[:, None]])
-    mid = np.hstack([b[None, :], np.zeros((1, n_c)), np.array([[-z]])])
-    bot = np.hstack([np.eye(n_c), -np.eye(n_c), np.zeros((n_c, 1))])
-    a = np.vstack([top, mid, bot])
-    row_lower = np.concatenate([np.zeros(n_q + 1), np.zeros(n_c)])
-    row_upper = np.concatenate([np.zeros(n_q + 1), np.full(n_c, np.inf)])
-    slack = 1e-9 * (1.0 + abs(z))
-    row_lower[n_q] -= slack
-    row_upper[n_q] += slack
-    cost = np.concatenate([np.zeros(n_c), -np.ones(n_c), [0.0]])
-    col_lower = np.concatenate([np.zeros(2 * n_c), [1.0]])
-    col_upper = np.concatenate([np.full(n_c, np.inf), np.ones(n_c), [np.inf]])
-    sol = solve(LinearProgram(cost, a, row_lower, row_upper, col_lower, col_upper), engine)
-    if sol.status is not LPStatus.OPTIMAL:
-        return np.zeros(n_c, dtype=bool)
-    return sol.x[n_c : 2 * n_c] > 0.5
+    out = (np.zeros(n_q), np.zeros(n_q), np.zeros(n_c), np.zeros(n_c, dtype=np.bool_),
+           np.zeros(n_c, dtype=np.bool_), np.zeros((n_q, n_q)), np.zeros(core.INFO_SIZE, dtype=np.int64),
+           np.zeros(n_q + n_c))
+    status = core.NUMERICAL_TROUBLE
+    if engine == "fast":
+        status = core.motion_single(w, g, b, r_factor, tols, extras, tie_break_lp, *out)
+    if status == core.NUMERICAL_TROUBLE:
+        status = interpreted(core.motion_single)(w, g, b, r_factor, tols, extras, tie_break_lp, *out)
+    return int(status), out
 
 
-def _descent_twist(w: FloatArray, g: FloatArray, engine: str) -> FloatArray | None:
-    """A twist d with W^T d >= 0 and g^T d > 0 (unboundedness ray), in a unit box."""
-    n_q, n_c = w.shape
-    lp = LinearProgram(-g, w.T, np.zeros(n_c), np.full(n_c, np.inf), -np.ones(n_q), np.ones(n_q))
-    sol = solve(lp, engine)
-    if sol.status is not LPStatus.OPTIMAL or -sol.objective <= 1e-12:
-        return None
-    return sol.x
-
-
-def _crushing_certificate(w: FloatArray, b: FloatArray, engine: str) -> FloatArray | None:
-    """c >= 0 with W c = 0 and b^T c > 0 (Farkas for W^T x >= b infeasible), c <= 1."""
-    n_q, n_c = w.shape
-    lp = LinearProgram(-b, w, np.zeros(n_q), np.zeros(n_q), np.zeros(n_c), np.ones(n_c))
-    sol = solve(lp, engine)
-    if sol.status is not LPStatus.OPTIMAL or -sol.objective <= 1e-12:
-        return None
-    return sol.x
-
-
-def predict_motion(grasp: Grasp, engine: str = "highs", tie_break: str = "auto") -> MotionResult:
+def predict_motion(grasp: Grasp, engine: str = "auto", tie_break: str = "auto") -> MotionResult:
     """Object velocity, contact forces, contact modes and stability (eq 13, 3', 15, 5, 6).
 
+    A thin layer over :func:`quasigrasp.core.motion.motion_one`. ``engine``: "auto" (the compiled
+    core where numba is present, else HiGHS), "fast" or "highs"; the status never depends on it.
     ``tie_break`` picks q_dot for indeterminate grasps: "auto" (least kinetic energy when
     the grasp knows the mass and inertia, else least Euclidean norm), "kinetic_energy",
     "norm", or "lp" (whatever vertex the LP returned).
@@ -215,123 +185,64 @@ def predict_motion(grasp: Grasp, engine: str = "highs", tie_break: str = "auto")
     """
     if tie_break not in ("auto", "kinetic_energy", "norm", "lp"):
         raise GraspInputError("tie_break", f"expected auto, kinetic_energy, norm or lp, got {tie_break!r}")
+    engine = resolve_engine(engine)
     grasp = as_grasp(grasp)
-    tol = grasp.tolerances
     ng = grasp.normalized()
     w, g, b = ng.wrench_matrix, ng.external_wrench, ng.hand_normal_velocity
     n_q = w.shape[0]
-    a = w.T
-    sol = solve(velocity_formulation_lp(w, g, b), engine)
-
-    if sol.status is LPStatus.INFEASIBLE:
-        crush = _crushing_certificate(w, b, engine)
+    r_factor, metric_name = tie_break_factor(grasp, ng, "norm" if tie_break == "lp" else tie_break)
+    code, out = run_core_motion(w, g, b, r_factor, grasp.tolerances.as_array(), engine, True, tie_break == "lp")
+    x_rep, x_lp, c, maint, active, free, info, cert = out
+    if code == core.NUMERICAL_TROUBLE:
+        raise RuntimeError("motion: the LP engines met numerical trouble on this grasp")
+    if code == core.INFEASIBLE_MOTION:
         return MotionResult(
             MotionStatus.INFEASIBLE, None, None, None,
-            crushing_intensities=crush,
+            crushing_intensities=cert[n_q:].copy() if info[core.INFO_CERTIFICATE] else None,
             message="the hand's motion violates (3'): it would crush the object",
         )
-    if sol.status is LPStatus.UNBOUNDED:
-        d = _descent_twist(w, g, engine)
+    if code == core.UNSTABLE:
         twist = None
-        if d is not None:
-            twist = ng.twist_direction_to_physical(d)
+        if info[core.INFO_CERTIFICATE]:
+            twist = ng.twist_direction_to_physical(cert[:n_q])
             twist = twist / np.linalg.norm(twist)
         return MotionResult(
             MotionStatus.UNSTABLE, None, None, None,
             unstable_twist=twist,
             message="the velocity formulation is unbounded (no equilibrium): unstable (Theorem 4)",
         )
-    if sol.status is not LPStatus.OPTIMAL:
-        raise RuntimeError(f"velocity formulation: solver returned {sol.status.value} {sol.message}")
-
-    x = sol.x
-    y = np.maximum(sol.row_dual, 0.0)
-    slack = a @ x - b
-    tight = slack <= _slack_tolerance(a, x, b, tol.feasibility)
-    positive = y > tol.positive
-    a_p = a[positive]
-    a_t = a[tight | positive]
-    if numerical_rank(a_t, tol.rank) < n_q:
-        unique = False
-    else:
-        a_z = a[tight & ~positive]
-        unique = _cone_is_trivial(a_p, a_z, engine, tol.optimality)
-
-    forces = ng.intensity_to_physical(y) + 0.0
-    if not unique:
-        # the active contacts of Theorem 5 are those with a positive intensity in *some*
-        # optimal solution (the largest support): independent of which dual the solver found
-        positive = positive | _largest_dual_support(w, g, b, float(b @ y), engine, tol.positive)
-        a_p = a[positive]
-    active = tuple(int(i) for i in np.flatnonzero(positive))
-    free = null_space(a_p, tol.rank) if a_p.shape[0] else np.eye(n_q)
-    rank_ac = numerical_rank(a_p, tol.rank) if a_p.shape[0] else 0
-    independent = rank_ac == a_p.shape[0]
-    # Corollary 5.2: g_ext orthogonal to the left null space of W_ac
-    cor52 = bool(free.shape[1] == 0 or np.max(np.abs(free.T @ g)) <= 1e-7)
-
+    unique = code == core.FIRST_ORDER_STABLE
     if unique:
-        status = MotionStatus.FIRST_ORDER_STABLE
-        x_rep, used = x, "unique"
-        face_dim = 0
+        used = "unique"
+    elif info[core.INFO_FACE_FOUND]:
+        used = metric_name
     else:
-        status = MotionStatus.INDETERMINATE
-        metric = None
-        used = "least_norm"
-        mass = grasp.mass_matrix
-        if tie_break in ("auto", "kinetic_energy") and mass is not None:
-            # kinetic energy does not depend on the point twists are taken about: take them
-            # about the normalisation's centre, where the mass matrix is well conditioned
-            assert grasp.gravity is not None
-            if ng.center is not None:
-                mass = grasp.gravity.mass_matrix(ng.center)
-                assert mass is not None
-                scale = ng.velocity_scale * ng.row_scale
-                metric = scale[:, None] * mass * scale[None, :]
-            else:
-                t = ng.velocity_scale * ng.twist_map
-                metric = t.T @ mass @ t
-            used = "least_kinetic_energy"
-        elif tie_break == "kinetic_energy":
-            raise GraspInputError("tie_break", "kinetic_energy needs gravity with mass and inertia (gravity.inertia)")
-        else:  # the Euclidean norm of q_dot about the grasp's reference point (SPEC)
-            t = ng.velocity_scale * ng.twist_map
-            metric = t.T @ t
-        x_rep = None
-        if tie_break != "lp":
-            x_rep = least_norm_on_face(a_p, b[positive], a[~positive], b[~positive], metric, tol.rank)
-        if x_rep is None:
-            x_rep, used = x, "lp"
-        face_dim = int(free.shape[1])
-
+        used = "lp"
     q_dot = ng.twist_to_physical(x_rep) + 0.0  # no negative zeros
-    slack_rep = a @ x_rep - b
-    tight_rep = slack_rep <= _slack_tolerance(a, x_rep, b, tol.feasibility)
-    modes = tuple("maintained" if t else "breaking" for t in tight_rep)
-    g_phys, b_phys = grasp.external_wrench, grasp.hand_normal_velocity
-    power = float(-g_phys @ q_dot)
-    hand_power = float(b_phys @ forces)
-    scale_p = 1.0 + float(np.abs(g_phys) @ np.abs(q_dot) + np.abs(b_phys) @ np.abs(forces))
+    forces = ng.intensity_to_physical(c) + 0.0
+    power = float(-grasp.external_wrench @ q_dot)
+    hand_power = float(grasp.hand_normal_velocity @ forces)
+    k_free = int(info[core.INFO_FREE_DIMENSION])
     free_phys = None
-    if free.shape[1] and not unique:
-        free_phys = ng.twist_direction_to_physical(free)
+    if k_free:
+        free_phys = ng.twist_direction_to_physical(free[:, :k_free])
         free_phys = free_phys / np.linalg.norm(free_phys, axis=0)
     return MotionResult(
-        status,
+        MotionStatus.FIRST_ORDER_STABLE if unique else MotionStatus.INDETERMINATE,
         q_dot,
         forces,
-        modes,
+        tuple("maintained" if t else "breaking" for t in maint),
         tie_break=used,
         power=power,
         hand_power=hand_power,
-        power_residual=abs(power - hand_power) / scale_p,
-        active_contacts=active,
-        tight_contacts=tuple(int(i) for i in np.flatnonzero(tight_rep)),
+        power_residual=float(core.power_residual(grasp.external_wrench, q_dot, grasp.hand_normal_velocity, forces)),
+        active_contacts=tuple(int(i) for i in np.flatnonzero(active)),
+        tight_contacts=tuple(int(i) for i in np.flatnonzero(maint)),
         free_directions=free_phys,
-        free_dimension=face_dim,
-        corollary_5_2=cor52,
-        active_independent=independent,
-        lp_velocity=ng.twist_to_physical(x),
+        free_dimension=k_free,
+        corollary_5_2=bool(info[core.INFO_COROLLARY_5_2]),
+        active_independent=bool(info[core.INFO_INDEPENDENT]),
+        lp_velocity=ng.twist_to_physical(x_lp),
         message="" if unique else "first-order indeterminate velocity (Theorem 5): "
         "stability needs higher-order information",
     )

@@ -1,0 +1,284 @@
+"""Form closure and strong force closure on arrays (Section III), for one normalised W_n.
+
+* :func:`squeezable_support` - the contacts some ``c >= 0`` with ``W c = 0`` makes positive
+  (the largest support of the nonnegative null vectors: the intensities that can grow without
+  bound), by a short sequence of n_q-row LPs;
+* :func:`form_closure_box` - the LP (25)–(28) with the paper's box ``-1 <= c <= 1`` (in an
+  exact n_q-row rewriting) and the rank check: the measure d;
+* :func:`strong_force_one` - Theorem 3 (no form closure, equilibrium of ``c_row = -W^+ g``,
+  every contact with ``c_row < 0`` squeezable) and the printed LP (37).
+
+Status codes are those of :mod:`.lp` (0 optimal), and 9 (``NUMERICAL_TROUBLE``) for trouble.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..tolerances import EQUILIBRIUM, FEASIBILITY, PINV_CUTOFF, POSITIVE, RANK
+from .jit import interpreted, jit, prange
+from .linalg import lstsq_min_norm, numerical_rank
+from .lp import INFEASIBLE, OPTIMAL, UNBOUNDED, lp_solve, workspace
+
+__all__ = ["form_closure_batch", "form_closure_box", "form_closure_single", "interpreted", "squeezable_support",
+           "strong_force_batch", "strong_force_one", "strong_force_single", "unprevented_twist_lp"]
+
+FloatArray = NDArray[np.float64]
+BoolArray = NDArray[np.bool_]
+
+
+@jit
+def squeezable_support(w: FloatArray, tol_pos: float, ws: tuple[Any, ...], support: BoolArray, max_rounds: int) -> int:
+    """The contacts some c >= 0 with ``W c = 0`` makes positive (the largest support), into
+    ``support``; the status (0 optimal, else trouble).
+
+    The reference (:func:`quasigrasp.closure.squeezable_contacts`) solves one LP with n_q + n_c
+    rows; here a sequence of LPs with only the n_q rows ``W c = 0`` does it: maximise the sum
+    of the intensities not yet known to be squeezable, ``0 <= c <= 1``; every positive one is
+    added; stop when that maximum is 0. Each round adds at least one contact, and typically
+    one or two rounds suffice, each far cheaper than the big LP. With ``max_rounds`` the
+    support may be incomplete (a quick test: nothing found means no contact is squeezable).
+    """
+    n_q, n_c = w.shape
+    for j in range(n_c):
+        support[j] = False
+    zero = np.zeros(n_q)
+    lo = np.zeros(n_c)
+    hi = np.ones(n_c)
+    cost = np.empty(n_c)
+    x = np.empty(n_c)
+    y = np.empty(n_q)
+    z = np.empty(n_c)
+    wc = np.ascontiguousarray(w)
+    for _ in range(min(max_rounds, n_c + 1)):
+        remaining = 0
+        for j in range(n_c):
+            cost[j] = 0.0 if support[j] else -1.0
+            remaining += 0 if support[j] else 1
+        if remaining == 0:
+            return OPTIMAL
+        st = lp_solve(cost, wc, zero, zero, lo, hi, x, y, z, ws)
+        if st != OPTIMAL:
+            return st
+        added = 0
+        for j in range(n_c):
+            if not support[j] and x[j] > tol_pos:
+                support[j] = True
+                added += 1
+        if added == 0:
+            return OPTIMAL
+    return OPTIMAL
+
+
+@jit
+def form_closure_box(w: FloatArray, tols: FloatArray, ws: tuple[Any, ...], support: BoolArray, complete: bool,
+                     c_null: FloatArray) -> tuple[int, bool, float]:
+    """LP (25)–(28) with the box ``-1 <= c <= 1``, and the rank check; ``(status, closed, d)``.
+
+    Form closure needs rank n_q and every contact squeezable (some null vector positive on
+    it, hence one positive on all). ``complete``: first find the whole squeezable support
+    into ``support`` (strong force closure needs it) and skip the measure LP when it is not
+    every contact. ``c_null`` receives the optimal intensities (zero when the LP is skipped).
+
+    The LP (25)–(28) with the box has n_q + n_c rows. With ``c = (r 1 + v) / (1 + r)`` it is
+    the same as ``max r  s.t.  W v + (W 1) r = 0,  0 <= v <= 1,  r >= 0`` (n_q rows only):
+    ``c_i >= r / (1 + r) = d`` and ``c_i <= 1`` exactly when v is in the box, and d grows
+    with r; ``W 1 = 0`` (r unbounded) is d = 1.
+    """
+    n_q, n_c = w.shape
+    for j in range(n_c):
+        c_null[j] = 0.0
+    if complete:
+        st = squeezable_support(w, tols[POSITIVE], ws, support, n_c + 1)
+        if st != OPTIMAL:
+            return st, False, np.nan
+    if numerical_rank(w, tols[RANK]) < n_q:
+        return OPTIMAL, False, 0.0
+    if complete:
+        for j in range(n_c):
+            if not support[j]:
+                return OPTIMAL, False, 0.0
+    nv = n_c + 1
+    a = np.empty((n_q, nv))
+    for i in range(n_q):
+        s = 0.0
+        for j in range(n_c):
+            a[i, j] = w[i, j]
+            s += w[i, j]
+        a[i, n_c] = s
+    zero = np.zeros(n_q)
+    cost = np.zeros(nv)
+    cost[n_c] = -1.0
+    cl = np.zeros(nv)
+    cu = np.ones(nv)
+    cu[n_c] = np.inf
+    x = np.empty(nv)
+    y = np.empty(n_q)
+    z = np.empty(nv)
+    st = lp_solve(cost, a, zero, zero, cl, cu, x, y, z, ws)
+    if st == UNBOUNDED:
+        d = 1.0
+        for j in range(n_c):
+            c_null[j] = 1.0
+    elif st != OPTIMAL:
+        return st, False, np.nan
+    else:
+        r = max(0.0, x[n_c])
+        d = r / (1.0 + r)
+        for j in range(n_c):
+            c_null[j] = (r + x[j]) / (1.0 + r)
+    closed = d > tols[POSITIVE]
+    return OPTIMAL, closed, d if closed else 0.0
+
+
+@jit
+def unprevented_twist_lp(w: FloatArray) -> tuple[FloatArray, ...]:
+    """Theorem 1's certificate for a full-rank W without form closure: ``max 1^T s  s.t.
+    W^T z - s = 0,  0 <= s <= 1`` (variables (z, s)); a positive optimum gives a twist z != 0
+    with ``W^T z >= 0`` that the contacts do not prevent."""
+    n_q, n_c = w.shape
+    a = np.zeros((n_c, n_q + n_c))
+    for i in range(n_c):
+        for k in range(n_q):
+            a[i, k] = w[k, i]
+        a[i, n_q + i] = -1.0
+    cost = np.zeros(n_q + n_c)
+    cl = np.full(n_q + n_c, -np.inf)
+    cu = np.full(n_q + n_c, np.inf)
+    for i in range(n_c):
+        cost[n_q + i] = -1.0
+        cl[n_q + i] = 0.0
+        cu[n_q + i] = 1.0
+    return cost, a, np.zeros(n_c), np.zeros(n_c), cl, cu
+
+
+# entries of strong_force_one's ``flags`` output
+FLAG_FORM_CLOSURE, FLAG_EQUILIBRIUM, FLAG_LP_FEASIBLE, FLAG_STRONG = range(4)
+
+
+@jit
+def strong_force_one(w: FloatArray, g: FloatArray, force_scale: float, tols: FloatArray, ws: tuple[Any, ...],
+                     c_row: FloatArray, support: BoolArray, c_null: FloatArray, flags: BoolArray
+                     ) -> tuple[int, float]:
+    """Theorem 3 and the LP (37) of one normalised grasp; ``(status, objective)``.
+
+    ``c_row = -W^+ g`` (``W^+`` by SVD, numpy's ``pinv`` cut-off), normalised; ``support`` the
+    squeezable contacts; ``c_null`` the optimum of the printed LP (37)
+    ``max 1^T c_null  s.t.  W c_null = 0,  max(0, -F c_row) <= c_null <= 1``, which takes c_row
+    in the grasp's units (``F`` the force scale; a large g_ext can make it infeasible: then
+    ``flags[FLAG_LP_FEASIBLE]`` is False and the objective NaN, while Theorem 3 still decides);
+    ``flags`` also say form closure, equilibrium and strong force closure.
+    """
+    n_q, n_c = w.shape
+    for k in range(flags.size):
+        flags[k] = False
+    st, closed, _ = form_closure_box(w, tols, ws, support, True, c_null)
+    if st != OPTIMAL:
+        return st, np.nan
+    x = lstsq_min_norm(w, g, tols[PINV_CUTOFF])
+    residual = 0.0
+    for k in range(n_q):
+        v = g[k]
+        for j in range(n_c):
+            v -= w[k, j] * x[j]
+        residual = max(residual, abs(v))
+    for j in range(n_c):
+        c_row[j] = -x[j]
+    in_eq = residual <= max(tols[FEASIBILITY], tols[EQUILIBRIUM])
+    any_squeeze = False
+    covered = True
+    for j in range(n_c):
+        any_squeeze = any_squeeze or support[j]
+        if c_row[j] < -tols[POSITIVE] and not support[j]:
+            covered = False
+    c37 = np.full(n_c, -1.0)
+    lo = np.empty(n_c)
+    for j in range(n_c):
+        lo[j] = max(0.0, -force_scale * c_row[j])
+    hi = np.ones(n_c)
+    z0 = np.zeros(n_q)
+    y37 = np.empty(n_q)
+    z37 = np.empty(n_c)
+    st37 = lp_solve(c37, np.ascontiguousarray(w), z0, z0, lo, hi, c_null, y37, z37, ws)
+    if st37 == OPTIMAL:
+        objective = 0.0
+        for j in range(n_c):
+            objective += c_null[j]
+        if abs(objective) <= tols[POSITIVE]:
+            objective = 0.0
+    elif st37 == INFEASIBLE:
+        objective = np.nan
+    else:
+        return st37, np.nan
+    flags[FLAG_FORM_CLOSURE] = closed
+    flags[FLAG_EQUILIBRIUM] = in_eq
+    flags[FLAG_LP_FEASIBLE] = st37 == OPTIMAL
+    flags[FLAG_STRONG] = (not closed) and in_eq and any_squeeze and covered
+    return OPTIMAL, objective
+
+
+@jit
+def strong_force_single(w: FloatArray, g: FloatArray, force_scale: float, tols: FloatArray, c_row: FloatArray,
+                        support: BoolArray, c_null: FloatArray, flags: BoolArray) -> tuple[int, float]:
+    """:func:`strong_force_one` with its own workspace."""
+    n_q, n_c = w.shape
+    return strong_force_one(w, g, force_scale, tols, workspace(n_c + n_q + 1, 2 * n_c + n_q + 1), c_row, support,
+                            c_null, flags)
+
+
+@jit
+def form_closure_single(w: FloatArray, tols: FloatArray, c_null: FloatArray) -> tuple[int, bool, float]:
+    """:func:`form_closure_box` (measure only) with its own workspace."""
+    n_q, n_c = w.shape
+    support = np.empty(n_c, dtype=np.bool_)
+    return form_closure_box(w, tols, workspace(n_c + n_q + 1, 2 * n_c + n_q + 1), support, False, c_null)
+
+
+@jit(parallel=True)
+def form_closure_batch(w: FloatArray, tols: FloatArray, nchunks: int, status: NDArray[np.int8], closed: BoolArray,
+                       measure: FloatArray) -> None:
+    """:func:`form_closure_box` for a stack of normalised W, ``prange`` over chunks."""
+    nb, n_q, n_c = w.shape
+    for ch in prange(nchunks):
+        ws = workspace(n_c + n_q + 1, 2 * n_c + n_q + 1)
+        support = np.empty(n_c, dtype=np.bool_)
+        c_null = np.empty(n_c)
+        for i in range(ch, nb, nchunks):
+            st, cl, d = form_closure_box(w[i], tols, ws, support, False, c_null)
+            status[i] = st
+            closed[i] = cl
+            measure[i] = d
+
+
+@jit(parallel=True)
+def strong_force_batch(w: FloatArray, g: FloatArray, force: FloatArray, tols: FloatArray, nchunks: int,
+                       status: NDArray[np.int8], sfc: BoolArray, objective: FloatArray) -> None:
+    """:func:`strong_force_one` for a stack of normalised grasps, ``prange`` over chunks."""
+    nb, n_q, n_c = w.shape
+    for ch in prange(nchunks):
+        ws = workspace(n_c + n_q + 1, 2 * n_c + n_q + 1)
+        support = np.empty(n_c, dtype=np.bool_)
+        c_row = np.empty(n_c)
+        c_null = np.empty(n_c)
+        flags = np.empty(4, dtype=np.bool_)
+        for i in range(ch, nb, nchunks):
+            st, o = strong_force_one(w[i], g[i], force[i], tols, ws, c_row, support, c_null, flags)
+            status[i] = st
+            sfc[i] = flags[FLAG_STRONG]
+            objective[i] = o
+
+
+def warm_up() -> None:
+    """Compile (or load) the closure entry points on a tiny grasp."""
+    w = np.array([[0.0, 0.0, 1.0, -1.0], [1.0, 1.0, 0.0, 0.0], [-1.0, 0.0, 1.0, 0.0]])
+    g = np.array([0.0, -1.0, 0.0])
+    tols = np.full(7, 1e-9)
+    form_closure_single(w, tols, np.empty(4))
+    strong_force_single(w, g, 1.0, tols, np.empty(4), np.empty(4, dtype=np.bool_), np.empty(4),
+                        np.empty(4, dtype=np.bool_))
+    form_closure_batch(w[None], tols, 1, np.empty(1, dtype=np.int8), np.empty(1, dtype=np.bool_), np.empty(1))
+    strong_force_batch(w[None], g[None], np.ones(1), tols, 1, np.empty(1, dtype=np.int8),
+                       np.empty(1, dtype=np.bool_), np.empty(1))

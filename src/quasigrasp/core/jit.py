@@ -1,0 +1,302 @@
+"""How the analysis core runs: compiled by numba, or interpreted with HiGHS as the LP engine.
+
+Every function of the core (:mod:`quasigrasp.core` and the dense simplex of
+:mod:`quasigrasp.lp._simplex`) is written once, in the subset of Python that numba compiles,
+and decorated with :func:`jit`. It can then run two ways, from the same source:
+
+* **compiled** (``engine="fast"``): on the first compiled call of a process the whole core is
+  handed to numba at once (:func:`activate`) and loaded from its on-disk cache; the LPs are
+  solved by the compiled dense simplex;
+* **interpreted** (``engine="highs"``, and always when numba is missing): :func:`interpreted`
+  returns the plain-Python function with every call to another core function bound to *its*
+  plain-Python version and the core's one LP call, :func:`quasigrasp.core.lp.lp_solve`,
+  bound to HiGHS. Nothing is imported from numba on this path.
+
+Importing this module imports nothing from numba: ``import numba`` alone takes about 0.37 s
+here, more than a whole ``quasigrasp analyze``. The compiled code is cached in a directory
+keyed by a hash of the core's source files (numba's own cache watches only the file of each
+function, not the files of the functions it calls), by default
+``~/.cache/quasigrasp/numba-<hash>`` (``QUASIGRASP_CACHE_DIR`` overrides the parent). A cold
+cache is filled once, with a line on stderr saying so.
+
+``QUASIGRASP_DISABLE_NUMBA=1`` hides numba (the tests run that way too).
+
+>>> import numpy as np
+>>> from quasigrasp.core.linalg import numerical_rank
+>>> interpreted(numerical_rank)(np.array([[1.0, 2.0], [2.0, 4.0]]), 1e-9)
+1
+"""
+
+from __future__ import annotations
+
+import hashlib
+import importlib.util
+import os
+import sys
+import threading
+import time
+import types
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+__all__ = [
+    "HAVE_NUMBA",
+    "CoreFunction",
+    "activate",
+    "cache_directory",
+    "interpreted",
+    "is_active",
+    "jit",
+    "prange",
+    "resolve_engine",
+]
+
+_DISABLED = os.environ.get("QUASIGRASP_DISABLE_NUMBA", "").strip() not in ("", "0")
+
+
+
+def _numba_installed() -> bool:
+    if "numba" in sys.modules:
+        return sys.modules["numba"] is not None  # None: hidden on purpose
+    try:
+        return importlib.util.find_spec("numba") is not None
+    except (ImportError, ValueError):  # pragma: no cover
+        return False
+
+
+#: numba can be used (installed and not hidden by ``QUASIGRASP_DISABLE_NUMBA``)
+HAVE_NUMBA: bool = (not _DISABLED) and _numba_installed()
+
+
+def prange(*args: int) -> range:
+    """Stand-in for :func:`numba.prange`: ``range`` when interpreted, numba's when compiled."""
+    return range(*args)
+
+
+class CoreFunction:
+    """A core function: ``py_func`` (plain Python) and, once :func:`activate` ran, numba's.
+
+    Calling it runs the compiled version (activating the core on the first call); use
+    :func:`interpreted` for the plain-Python version with HiGHS.
+    """
+
+    def __init__(self, func: Callable[..., Any], parallel: bool) -> None:
+        self.py_func = func
+        self.parallel = parallel
+        self.dispatcher: Any = None
+        self.__name__ = func.__name__
+        self.__qualname__ = func.__qualname__
+        self.__module__ = func.__module__
+        self.__doc__ = func.__doc__
+        self.__wrapped__ = func
+
+    def __call__(self, *args: Any) -> Any:
+        d = self.dispatcher
+        if d is None:
+            activate()
+            d = self.dispatcher
+        return d(*args)
+
+    def __repr__(self) -> str:
+        return f"<core function {self.__module__}.{self.__qualname__}>"
+
+
+_REGISTRY: list[CoreFunction] = []
+_LOCK = threading.RLock()
+_ACTIVE = False
+
+
+def jit(func: Callable[..., Any] | None = None, *, parallel: bool = False) -> Any:
+    """Register ``func`` as a core function (see the module docstring)."""
+
+    def wrap(f: Callable[..., Any]) -> CoreFunction:
+        if _ACTIVE:
+            raise RuntimeError(f"{f.__module__} must be listed in quasigrasp.core.jit.CORE_MODULES")
+        cf = CoreFunction(f, parallel)
+        _REGISTRY.append(cf)
+        return cf
+
+    return wrap(func) if func is not None else wrap
+
+
+def _source_hash() -> str:
+    """Hash of the source of every module that holds core functions, and of numba's version."""
+    _import_core()
+    h = hashlib.sha256()
+    for name in sorted({cf.py_func.__module__ for cf in _REGISTRY}):
+        module = sys.modules.get(name)
+        path = getattr(module, "__file__", None)
+        if path:
+            try:
+                h.update(Path(path).read_bytes())
+            except OSError:  # pragma: no cover - a zipped install
+                h.update(name.encode())
+    try:
+        import numba
+
+        h.update(numba.__version__.encode())
+    except ImportError:  # pragma: no cover
+        pass
+    h.update(sys.version.encode())
+    return h.hexdigest()[:16]
+
+
+def cache_directory() -> Path:
+    """Where the compiled core is cached (see the module docstring)."""
+    base = os.environ.get("QUASIGRASP_CACHE_DIR")
+    root = Path(base) if base else Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache")) / "quasigrasp"
+    return root / f"numba-{_source_hash()}"
+
+
+def is_active() -> bool:
+    """Has the core been handed to numba in this process?"""
+    return _ACTIVE
+
+
+def activate() -> None:
+    """Compile (or load from the cache) the whole core with numba; a no-op when done already."""
+    global _ACTIVE
+    if _ACTIVE:
+        return
+    with _LOCK:
+        if _ACTIVE:
+            return
+        if not HAVE_NUMBA:
+            why = "hidden by QUASIGRASP_DISABLE_NUMBA" if _DISABLED else "not installed"
+            raise RuntimeError(f"the compiled engine needs numba ({why}); use engine='highs'")
+        import numba
+
+        _import_core()
+        directory = cache_directory()
+        try:
+            directory.mkdir(parents=True, exist_ok=True)
+            cold = not any(directory.rglob("*.nbi"))
+        except OSError:  # unwritable home: numba then caches beside the sources, or not at all
+            directory, cold = None, False
+        started = time.perf_counter()
+        if cold:
+            print(f"quasigrasp: compiling the analysis core once (about a minute; cached in {directory})",
+                  file=sys.stderr, flush=True)
+        previous = numba.config.CACHE_DIR
+        try:
+            if directory is not None:
+                numba.config.CACHE_DIR = str(directory)
+            for cf in _REGISTRY:
+                cf.dispatcher = numba.njit(cache=True, parallel=cf.parallel)(cf.py_func)
+        finally:
+            numba.config.CACHE_DIR = previous
+        # bind every call between core functions (and prange) to numba's objects
+        for cf in _REGISTRY:
+            g = cf.py_func.__globals__
+            for key, value in list(g.items()):
+                if isinstance(value, CoreFunction) and value.dispatcher is not None:
+                    g[key] = value.dispatcher
+                elif value is prange:
+                    g[key] = numba.prange
+        _ACTIVE = True
+        if cold:
+            _compile_now()
+            print(f"quasigrasp: compiled in {time.perf_counter() - started:.0f} s", file=sys.stderr, flush=True)
+
+
+#: every module that holds core functions (imported before the core is handed to numba)
+CORE_MODULES = ("quasigrasp.lp._simplex", "quasigrasp.core.lp", "quasigrasp.core.linalg", "quasigrasp.core.motion",
+                "quasigrasp.core.closure")
+
+
+def _import_core() -> None:
+    import importlib
+
+    for name in CORE_MODULES:
+        try:
+            importlib.import_module(name)
+        except ModuleNotFoundError as exc:  # pragma: no cover - transitional
+            if exc.name != name:
+                raise
+
+
+def _compile_now() -> None:
+    """Run the core's warm-up entry points so that the cold cache is filled in one go."""
+    from . import warm_up
+
+    warm_up()
+
+
+_VARIANTS: dict[int, dict[int, Callable[..., Any]]] = {}
+
+
+def _default_lp_solver() -> Callable[..., int]:
+    from .lp import lp_solve_highs
+
+    return lp_solve_highs
+
+
+def interpreted(func: Any, lp_solver: Callable[..., int] | None = None) -> Callable[..., Any]:
+    """The plain-Python version of ``func``, its core calls interpreted and its LPs solved by
+    ``lp_solver`` (default: HiGHS, :func:`quasigrasp.core.lp.lp_solve_highs`).
+
+    ``lp_solver`` has the signature of :func:`quasigrasp.core.lp.lp_solve`.
+    """
+    solver = _default_lp_solver() if lp_solver is None else lp_solver
+    with _LOCK:
+        table = _VARIANTS.get(id(solver))
+        if table is None:
+            table = _build_variants(solver)
+            _VARIANTS[id(solver)] = table
+    return table[id(func.py_func)]  # a CoreFunction or, once active, numba's dispatcher
+
+
+def _build_variants(solver: Callable[..., int]) -> dict[int, Callable[..., Any]]:
+    namespaces: dict[int, dict[str, Any]] = {}
+    variants: dict[int, Callable[..., Any]] = {}
+    for cf in _REGISTRY:
+        f = cf.py_func
+        ns = namespaces.setdefault(id(f.__globals__), dict(f.__globals__))
+        variants[id(cf)] = types.FunctionType(f.__code__, ns, f.__name__, f.__defaults__, f.__closure__)
+    by_object: dict[int, Callable[..., Any]] = {}
+    lp_ids: set[int] = set()
+    for cf in _REGISTRY:
+        objects = [cf] if cf.dispatcher is None else [cf, cf.dispatcher]
+        for obj in objects:
+            by_object[id(obj)] = variants[id(cf)]
+            if cf.__module__ == "quasigrasp.core.lp" and cf.__name__ == "lp_solve":  # the core's one LP call
+                lp_ids.add(id(obj))
+    for ns in namespaces.values():
+        for key, value in list(ns.items()):
+            if id(value) in lp_ids:
+                ns[key] = solver
+            elif id(value) in by_object:
+                ns[key] = by_object[id(value)]
+            elif key == "prange":
+                ns[key] = range
+    return {id(cf.py_func): variants[id(cf)] for cf in _REGISTRY}
+
+
+ENGINES = ("auto", "fast", "highs")
+_warned_slow = False
+
+
+def resolve_engine(engine: object) -> str:
+    """``engine`` ("auto", "fast" or "highs") as the engine that will run: "fast" (compiled) or
+    "highs" (interpreted). "auto" is "fast" where numba is present; "fast" without numba runs
+    on HiGHS with a warning (once per process).
+
+    >>> resolve_engine("highs")
+    'highs'
+    """
+    global _warned_slow
+    if engine not in ENGINES:
+        from ..validation import GraspInputError
+
+        raise GraspInputError("engine", f"expected one of {', '.join(ENGINES)}, got {engine!r}")
+    if engine == "highs":
+        return "highs"
+    if HAVE_NUMBA:
+        return "fast"
+    if engine == "fast" and not _warned_slow:
+        import warnings
+
+        warnings.warn("engine='fast' needs numba (pip install numba); running on HiGHS instead", stacklevel=3)
+        _warned_slow = True
+    return "highs"

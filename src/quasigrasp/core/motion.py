@@ -1,0 +1,465 @@
+"""Quasi-static frictionless motion on arrays: the force formulation (15) and the exact status.
+
+For one *normalised* grasp ``(W, g, b)`` (``b = J_n theta_dot``):
+
+    velocity formulation (13), (3')   min  -g^T q_dot         s.t.  W^T q_dot >= b
+    force formulation    (15), (5), (6)  max  b^T c  (min -b^T c)  s.t.  W c = -g,  c >= 0
+
+The core solves the force formulation (n_q rows, the paper's own choice) and takes
+``q_dot = -y`` from its row duals ``y``. Then (:func:`motion_one`):
+
+* force formulation **unbounded** - (3') is infeasible: status ``INFEASIBLE_MOTION``;
+* **infeasible** - no equilibrium; the Farkas LP :func:`crushing_lp` decides whether (3') itself
+  is infeasible (``INFEASIBLE_MOTION``) or the velocity formulation unbounded (``UNSTABLE``,
+  Theorem 4);
+* **optimal** - the tight contacts T (:func:`classify_contacts`, slack at most
+  ``feasibility * (1 + |W_i|^T |q_dot| + |b_i|)``) and the positive ones P (``c_i > positive``);
+  q_dot is unique (``FIRST_ORDER_STABLE``, Theorem 2) iff ``rank W_T = n_q`` and the cone
+  ``{d : W_P^T d = 0, W_Z^T d >= 0}`` (Z = T \\ P) is {0} (:func:`uniqueness_cone_is_trivial`,
+  not solved when Z is empty or ``rank W_P = n_q``), else ``INDETERMINATE`` (Theorem 5). The
+  answer is the problem's, not the basis's: it does not depend on the order of the contacts.
+
+For an indeterminate grasp the representative q_dot is the point of least ``||R q_dot||`` on
+the optimal face ``{W_P^T q = b_P, W^T q >= b}`` (:func:`quasigrasp.core.linalg.least_norm_on_face`;
+``R^T R`` is the kinetic-energy metric or the Euclidean one), the active contacts are the largest
+optimal dual support (:func:`largest_dual_support`) and the free directions the null space of
+``W_ac^T`` (eq 43).
+
+Status codes, shared by every layer (:data:`STATUS_NAMES`): ``0`` first_order_stable,
+``1`` indeterminate, ``2`` unstable, ``3`` infeasible, ``9`` numerical trouble.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..tolerances import EQUILIBRIUM, FEASIBILITY, OPTIMALITY, POSITIVE, RANK, ROUNDOFF
+from .jit import interpreted, jit, prange
+from .linalg import least_norm_on_face, null_space_basis, numerical_rank
+from .lp import INFEASIBLE, OPTIMAL, UNBOUNDED, lp_solve, workspace
+
+__all__ = [
+    "FIRST_ORDER_STABLE",
+    "INDETERMINATE",
+    "INFEASIBLE_MOTION",
+    "NUMERICAL_TROUBLE",
+    "STATUS_NAMES",
+    "UNSTABLE",
+    "classify_contacts",
+    "crushing_lp",
+    "descent_lp",
+    "force_formulation",
+    "interpreted",
+    "largest_dual_support",
+    "motion_batch",
+    "motion_one",
+    "motion_single",
+    "power_residual",
+    "uniqueness_cone_is_trivial",
+    "velocity_formulation",
+]
+
+FloatArray = NDArray[np.float64]
+BoolArray = NDArray[np.bool_]
+
+FIRST_ORDER_STABLE = 0
+INDETERMINATE = 1
+UNSTABLE = 2
+INFEASIBLE_MOTION = 3
+NUMERICAL_TROUBLE = 9
+STATUS_NAMES: dict[int, str] = {
+    FIRST_ORDER_STABLE: "first_order_stable",
+    INDETERMINATE: "indeterminate",
+    UNSTABLE: "unstable",
+    INFEASIBLE_MOTION: "infeasible",
+    NUMERICAL_TROUBLE: "numerical_trouble",
+}
+
+# entries of motion_one's ``info`` output
+INFO_FACE_FOUND, INFO_FREE_DIMENSION, INFO_COROLLARY_5_2, INFO_INDEPENDENT, INFO_CERTIFICATE = range(5)
+INFO_SIZE = 5
+
+
+@jit
+def velocity_formulation(w: FloatArray, g: FloatArray, b: FloatArray) -> tuple[FloatArray, ...]:
+    """(13), (3'): ``min -g^T x  s.t.  W^T x >= b``, x free, as ``(c, A, rl, ru, cl, cu)``."""
+    n_q, n_c = w.shape
+    return (-g, np.ascontiguousarray(w.T), b.copy(), np.full(n_c, np.inf), np.full(n_q, -np.inf),
+            np.full(n_q, np.inf))
+
+
+@jit
+def force_formulation(w: FloatArray, g: FloatArray, b: FloatArray) -> tuple[FloatArray, ...]:
+    """(15), (5), (6): ``min -b^T c  s.t.  W c = -g,  c >= 0``, as ``(c, A, rl, ru, cl, cu)``."""
+    n_c = w.shape[1]
+    return (-b, np.ascontiguousarray(w), -g, -g, np.zeros(n_c), np.full(n_c, np.inf))
+
+
+@jit
+def crushing_lp(w: FloatArray, b: FloatArray) -> tuple[FloatArray, ...]:
+    """Farkas LP of (3'): ``min -b^T c  s.t.  W c = 0,  0 <= c <= 1``; (3') is infeasible iff
+    its optimum is negative (``c`` then crushes the object: ``W c = 0``, ``b^T c > 0``)."""
+    n_q, n_c = w.shape
+    zero = np.zeros(n_q)
+    return (-b, np.ascontiguousarray(w), zero, zero.copy(), np.zeros(n_c), np.ones(n_c))
+
+
+@jit
+def descent_lp(w: FloatArray, g: FloatArray) -> tuple[FloatArray, ...]:
+    """A ray of the unbounded velocity formulation: ``min -g^T d  s.t.  W^T d >= 0,  -1 <= d <= 1``
+    (a twist the contacts allow that lowers the potential energy, Theorem 4)."""
+    n_q, n_c = w.shape
+    return (-g, np.ascontiguousarray(w.T), np.zeros(n_c), np.full(n_c, np.inf), -np.ones(n_q), np.ones(n_q))
+
+
+@jit
+def slack_tolerance(a_row: FloatArray, x: FloatArray, b_i: float, tol: float) -> float:
+    """The slack at which contact i counts as tight: ``tol * (1 + |W_i|^T |x| + |b_i|)``."""
+    s = 0.0
+    for k in range(x.size):
+        s += abs(a_row[k]) * abs(x[k])
+    return tol * (1.0 + s + abs(b_i))
+
+
+@jit
+def tight_contacts(w: FloatArray, x: FloatArray, b: FloatArray, tol_feas: float, tight: BoolArray) -> int:
+    """Into ``tight``: contacts whose constraint (3') ``W_i^T x >= b_i`` is tight at x; their count."""
+    n_q, n_c = w.shape
+    n_t = 0
+    for i in range(n_c):
+        s = 0.0
+        for k in range(n_q):
+            s += w[k, i] * x[k]
+        tight[i] = s - b[i] <= slack_tolerance(w[:, i], x, b[i], tol_feas)
+        if tight[i]:
+            n_t += 1
+    return n_t
+
+
+@jit
+def classify_contacts(w: FloatArray, x: FloatArray, c: FloatArray, b: FloatArray, tol_feas: float,
+                      tol_pos: float, tight: BoolArray, positive: BoolArray) -> None:
+    """Tight (slack within :func:`slack_tolerance` at x) and positive (``c_i > tol_pos``) contacts;
+    a positive contact counts as tight (complementary slackness)."""
+    tight_contacts(w, x, b, tol_feas, tight)
+    for i in range(w.shape[1]):
+        positive[i] = c[i] > tol_pos
+        tight[i] = tight[i] or positive[i]
+
+
+@jit
+def rows_of(w: FloatArray, mask: BoolArray) -> FloatArray:
+    """``W[:, mask]^T``: the contacts' wrenches in ``mask`` as rows."""
+    n_q, n_c = w.shape
+    k = 0
+    for i in range(n_c):
+        if mask[i]:
+            k += 1
+    out = np.empty((k, n_q))
+    k = 0
+    for i in range(n_c):
+        if mask[i]:
+            for j in range(n_q):
+                out[k, j] = w[j, i]
+            k += 1
+    return out
+
+
+@jit
+def entries_of(v: FloatArray, mask: BoolArray) -> FloatArray:
+    """``v[mask]``."""
+    k = 0
+    for i in range(v.size):
+        if mask[i]:
+            k += 1
+    out = np.empty(k)
+    k = 0
+    for i in range(v.size):
+        if mask[i]:
+            out[k] = v[i]
+            k += 1
+    return out
+
+
+@jit
+def uniqueness_cone_is_trivial(a_p: FloatArray, a_z: FloatArray, tol_opt: float, ws: tuple[Any, ...]
+                               ) -> tuple[int, bool]:
+    """Is ``{d : a_p d = 0, a_z d >= 0}`` only {0}, given ``rank [a_p; a_z] = n``? ``(status, trivial)``.
+
+    ``max 1^T s  s.t.  a_p d = 0,  a_z d - s = 0,  0 <= s <= 1`` (variables (d, s)) has optimum 0
+    exactly when the cone is {0}.
+    """
+    n_p, n = a_p.shape
+    n_z = a_z.shape[0]
+    if n_z == 0:
+        return OPTIMAL, True
+    rows = n_p + n_z
+    nv = n + n_z
+    ac = np.zeros((rows, nv))
+    for i in range(n_p):
+        for k in range(n):
+            ac[i, k] = a_p[i, k]
+    for i in range(n_z):
+        for k in range(n):
+            ac[n_p + i, k] = a_z[i, k]
+        ac[n_p + i, n + i] = -1.0
+    cc = np.zeros(nv)
+    lo = np.full(nv, -np.inf)
+    hi = np.full(nv, np.inf)
+    for i in range(n_z):
+        cc[n + i] = -1.0
+        lo[n + i] = 0.0
+        hi[n + i] = 1.0
+    zr = np.zeros(rows)
+    xc = np.empty(nv)
+    yc = np.empty(rows)
+    zc = np.empty(nv)
+    st = lp_solve(cc, ac, zr, zr, lo, hi, xc, yc, zc, ws)
+    if st != OPTIMAL:
+        return st, False
+    total = 0.0
+    for i in range(n_z):
+        total += xc[n + i]
+    return OPTIMAL, total <= tol_opt
+
+
+@jit
+def largest_dual_support(w: FloatArray, g: FloatArray, b: FloatArray, value: float, tol_feas: float,
+                         ws: tuple[Any, ...], support: BoolArray) -> int:
+    """Into ``support``: the contacts positive in *some* optimal c of the force formulation.
+
+    Homogenised so that the optimal set becomes a cone: ``max 1^T t  s.t.  W c = -g lam,
+    b^T c = value lam, c - t >= 0, 0 <= t <= 1, lam >= 1`` (``value`` the optimum ``b^T c*``);
+    at the optimum t is the indicator of the largest support; the row ``b^T c = value lam`` holds
+    to ``tol_feas * (1 + |value|)``. Returns the LP's status.
+    """
+    n_q, n_c = w.shape
+    nv = 2 * n_c + 1
+    rows = n_q + 1 + n_c
+    a = np.zeros((rows, nv))
+    for k in range(n_q):
+        for i in range(n_c):
+            a[k, i] = w[k, i]
+        a[k, nv - 1] = g[k]
+    for i in range(n_c):
+        a[n_q, i] = b[i]
+        a[n_q + 1 + i, i] = 1.0
+        a[n_q + 1 + i, n_c + i] = -1.0
+    a[n_q, nv - 1] = -value
+    rl = np.zeros(rows)
+    ru = np.zeros(rows)
+    slack = tol_feas * (1.0 + abs(value))
+    rl[n_q] = -slack
+    ru[n_q] = slack
+    for i in range(n_c):
+        ru[n_q + 1 + i] = np.inf
+    cost = np.zeros(nv)
+    cl = np.zeros(nv)
+    cu = np.full(nv, np.inf)
+    for i in range(n_c):
+        cost[n_c + i] = -1.0
+        cu[n_c + i] = 1.0
+    cl[nv - 1] = 1.0
+    x = np.empty(nv)
+    y = np.empty(rows)
+    z = np.empty(nv)
+    st = lp_solve(cost, a, rl, ru, cl, cu, x, y, z, ws)
+    for i in range(n_c):
+        support[i] = st == OPTIMAL and x[n_c + i] > 0.5
+    return st
+
+
+@jit
+def certificate_lp(c: FloatArray, a: FloatArray, rl: FloatArray, ru: FloatArray, cl: FloatArray, cu: FloatArray,
+                   tiny: float, ws: tuple[Any, ...], out: FloatArray) -> bool:
+    """Solve a certificate LP into ``out``; True when it is optimal with ``-objective > tiny``."""
+    m, n = a.shape
+    y = np.empty(m)
+    z = np.empty(n)
+    st = lp_solve(c, a, rl, ru, cl, cu, out, y, z, ws)
+    if st != OPTIMAL:
+        return False
+    obj = 0.0
+    for j in range(n):
+        obj += c[j] * out[j]
+    return -obj > tiny
+
+
+@jit
+def motion_one(w: FloatArray, g: FloatArray, b: FloatArray, r_factor: FloatArray, tols: FloatArray,
+               extras: bool, tie_break_lp: bool, ws: tuple[Any, ...], x_out: FloatArray, x_lp: FloatArray,
+               c_out: FloatArray, maint: BoolArray, active: BoolArray, free: FloatArray,
+               info: NDArray[np.int64], cert: FloatArray) -> int:
+    """The motion of one normalised grasp (see the module docstring); its status code.
+
+    Outputs: ``x_out`` the representative q_dot (the unique one, or the least ``||R q||``
+    optimal one; the LP's vertex with ``tie_break_lp`` or when that fails), ``x_lp`` the
+    vertex, ``c_out`` an optimal c, ``maint`` the contacts tight at ``x_out``. With
+    ``extras``: ``active`` (largest dual support when indeterminate, else ``c > positive``),
+    ``free[:, :k]`` the free directions (eq 43) with ``k = info[INFO_FREE_DIMENSION]``,
+    Corollaries 5.2 / 5.3 in ``info``, and the certificate (``cert[:n_q]`` the falling
+    twist of an unstable grasp, ``cert[n_q:]`` the crushing intensities of an infeasible one).
+    """
+    n_q, n_c = w.shape
+    tol_rank = tols[RANK]
+    tol_feas = tols[FEASIBILITY]
+    tol_pos = tols[POSITIVE]
+    for k in range(info.size):
+        info[k] = 0
+    for i in range(n_c):
+        maint[i] = False
+        active[i] = False
+    c_lp = np.empty(n_c)
+    y_rows = np.empty(n_q)
+    z_cols = np.empty(n_c)
+    fc, fa, frl, fru, fcl, fcu = force_formulation(w, g, b)
+    st = lp_solve(fc, fa, frl, fru, fcl, fcu, c_lp, y_rows, z_cols, ws)
+    if st == UNBOUNDED:
+        if extras:
+            cc, ca, crl, cru, ccl, ccu = crushing_lp(w, b)
+            info[INFO_CERTIFICATE] = certificate_lp(cc, ca, crl, cru, ccl, ccu, tols[ROUNDOFF], ws, cert[n_q:])
+        return INFEASIBLE_MOTION
+    if st == INFEASIBLE:
+        cc, ca, crl, cru, ccl, ccu = crushing_lp(w, b)
+        crush = np.empty(n_c)
+        yy = np.empty(n_q)
+        zz = np.empty(n_c)
+        st2 = lp_solve(cc, ca, crl, cru, ccl, ccu, crush, yy, zz, ws)
+        if st2 != OPTIMAL:
+            return NUMERICAL_TROUBLE
+        value = 0.0
+        for i in range(n_c):
+            value += b[i] * crush[i]
+        if value > tol_pos:
+            if extras:
+                info[INFO_CERTIFICATE] = value > tols[ROUNDOFF]
+                for i in range(n_c):
+                    cert[n_q + i] = crush[i]
+            return INFEASIBLE_MOTION
+        if extras:
+            dc, da, drl, dru, dcl, dcu = descent_lp(w, g)
+            info[INFO_CERTIFICATE] = certificate_lp(dc, da, drl, dru, dcl, dcu, tols[ROUNDOFF], ws, cert[:n_q])
+        return UNSTABLE
+    if st != OPTIMAL:
+        return NUMERICAL_TROUBLE
+    x = np.empty(n_q)
+    for k in range(n_q):
+        x[k] = -y_rows[k]
+        x_lp[k] = x[k]
+    for i in range(n_c):
+        c_out[i] = max(c_lp[i], 0.0)
+    tight = np.empty(n_c, dtype=np.bool_)
+    positive = np.empty(n_c, dtype=np.bool_)
+    classify_contacts(w, x, c_out, b, tol_feas, tol_pos, tight, positive)
+    a_p = rows_of(w, positive)
+    unique = False
+    if numerical_rank(a_p, tol_rank) == n_q:
+        unique = True  # W_P^T d = 0 forces d = 0
+    elif numerical_rank(rows_of(w, tight), tol_rank) == n_q:
+        zmask = np.empty(n_c, dtype=np.bool_)
+        for i in range(n_c):
+            zmask[i] = tight[i] and not positive[i]
+        stc, unique = uniqueness_cone_is_trivial(a_p, rows_of(w, zmask), tols[OPTIMALITY], ws)
+        if stc != OPTIMAL:
+            return NUMERICAL_TROUBLE
+    status = FIRST_ORDER_STABLE if unique else INDETERMINATE
+    for k in range(n_q):
+        x_out[k] = x[k]
+    if not unique:
+        found = False
+        if not tie_break_lp:
+            rest = np.empty(n_c, dtype=np.bool_)
+            for i in range(n_c):
+                rest[i] = not positive[i]
+            xr, found = least_norm_on_face(a_p, entries_of(b, positive), rows_of(w, rest), entries_of(b, rest),
+                                           r_factor, tol_rank, tols[EQUILIBRIUM], tols[ROUNDOFF])
+            if found:
+                for k in range(n_q):
+                    x_out[k] = xr[k]
+        info[INFO_FACE_FOUND] = found
+    tight_contacts(w, x_out, b, tol_feas, maint)
+    if extras:
+        for i in range(n_c):
+            active[i] = positive[i]
+        if not unique:
+            value = 0.0
+            for i in range(n_c):
+                value += b[i] * c_out[i]
+            support = np.empty(n_c, dtype=np.bool_)
+            largest_dual_support(w, g, b, value, tol_feas, ws, support)
+            for i in range(n_c):
+                active[i] = active[i] or support[i]
+        a_ac = rows_of(w, active)
+        basis = null_space_basis(a_ac, tol_rank)
+        k_free = basis.shape[1]
+        for j in range(k_free):
+            for k in range(n_q):
+                free[k, j] = basis[k, j]
+        info[INFO_FREE_DIMENSION] = 0 if unique else k_free  # free directions of an indeterminate q_dot only
+        info[INFO_INDEPENDENT] = numerical_rank(a_ac, tol_rank) == a_ac.shape[0]
+        worst = 0.0
+        for j in range(k_free):
+            s = 0.0
+            for k in range(n_q):
+                s += basis[k, j] * g[k]
+            worst = max(worst, abs(s))
+        info[INFO_COROLLARY_5_2] = worst <= tols[EQUILIBRIUM]
+    return status
+
+
+@jit
+def motion_single(w: FloatArray, g: FloatArray, b: FloatArray, r_factor: FloatArray, tols: FloatArray,
+                  extras: bool, tie_break_lp: bool, x_out: FloatArray, x_lp: FloatArray, c_out: FloatArray,
+                  maint: BoolArray, active: BoolArray, free: FloatArray, info: NDArray[np.int64],
+                  cert: FloatArray) -> int:
+    """:func:`motion_one` with its own workspace (one grasp)."""
+    n_q, n_c = w.shape
+    ws = workspace(n_q + 1 + n_c, 2 * n_c + 1 + n_q)
+    return motion_one(w, g, b, r_factor, tols, extras, tie_break_lp, ws, x_out, x_lp, c_out, maint, active, free,
+                      info, cert)
+
+
+@jit(parallel=True)
+def motion_batch(w: FloatArray, g: FloatArray, b: FloatArray, r_factor: FloatArray, tols: FloatArray,
+                 nchunks: int, status: NDArray[np.int8], x_out: FloatArray, x_lp: FloatArray, c_out: FloatArray,
+                 maint: BoolArray) -> None:
+    """:func:`motion_one` (without extras) for a stack of grasps, ``prange`` over ``nchunks`` chunks."""
+    nb, n_q, n_c = w.shape
+    for ch in prange(nchunks):
+        ws = workspace(n_c + n_q + 1, 2 * n_c + n_q + 1)
+        active = np.empty(n_c, dtype=np.bool_)
+        free = np.empty((n_q, n_q))
+        info = np.empty(INFO_SIZE, dtype=np.int64)
+        cert = np.empty(n_q + n_c)
+        for i in range(ch, nb, nchunks):
+            status[i] = motion_one(w[i], g[i], b[i], r_factor[i], tols, False, False, ws, x_out[i], x_lp[i],
+                                   c_out[i], maint[i], active, free, info, cert)
+
+
+def power_residual(g: FloatArray, q_dot: FloatArray, b: FloatArray, c: FloatArray) -> FloatArray:
+    """The duality theorem's check, ``|(-g^T q_dot) - b^T c| / (1 + |g|^T |q_dot| + |b|^T |c|)``,
+    over the last axis (one grasp or a stack; physical units).
+
+    >>> float(power_residual(np.array([0.0, -1.0, 0.0]), np.zeros(3), np.zeros(2), np.ones(2)))
+    0.0
+    """
+    power = -np.sum(g * q_dot, axis=-1)
+    hand = np.sum(b * c, axis=-1)
+    scale = 1.0 + np.sum(np.abs(g) * np.abs(q_dot), axis=-1) + np.sum(np.abs(b) * np.abs(c), axis=-1)
+    return np.abs(power - hand) / scale
+
+
+def warm_up() -> None:
+    """Compile (or load) the motion entry points on a tiny grasp."""
+    w = np.array([[0.0, 0.0, 1.0], [1.0, 1.0, 0.0], [0.0, 1.0, -0.5]])
+    g = np.array([-0.5, -1.0, -0.5])
+    b = np.zeros(3)
+    r = np.eye(3)
+    out = (np.empty(3), np.empty(3), np.empty(3), np.empty(3, dtype=np.bool_), np.empty(3, dtype=np.bool_),
+           np.empty((3, 3)), np.empty(INFO_SIZE, dtype=np.int64), np.empty(6))
+    motion_single(w, g, b, r, np.full(7, 1e-9), True, False, *out)
+    motion_batch(w[None], g[None], b[None], r[None], np.full(7, 1e-9), 1, np.empty(1, dtype=np.int8),
+                 np.empty((1, 3)), np.empty((1, 3)), np.empty((1, 3)), np.empty((1, 3), dtype=np.bool_))
