@@ -286,7 +286,8 @@ def form_closure_batch(W: ArrayLike, *, tolerances: Tolerances = DEFAULT_TOLERAN
         run = interpreted(core_closure.form_closure_single)
         c_null = np.empty(n_c)
         for i in trouble:
-            st, closed[i], measure[i] = run(wn[i], tols, c_null)
+            st, closed[i], d, _ = run(wn[i], tols, False, c_null)
+            measure[i] = d if closed[i] else 0.0
             status[i] = st
     return closed, measure
 

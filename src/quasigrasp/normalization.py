@@ -45,8 +45,11 @@ def drop_roundoff(twists: FloatArray, axis: int | None = None, rtol: float = 1e-
     >>> drop_roundoff(np.array([1.0, 3e-17])).tolist()
     [1.0, 0.0]
     """
-    big = np.maximum(1.0, np.nanmax(np.abs(twists), axis=axis, initial=0.0, keepdims=axis is not None))
-    return np.where(np.abs(twists) < rtol * big, 0.0, twists) + 0.0
+    mags = np.abs(twists)
+    if mags.size == 0:
+        return twists + 0.0
+    big = np.maximum(1.0, mags.max(axis=axis, keepdims=axis is not None))
+    return np.where(mags < rtol * big, 0.0, twists) + 0.0
 
 
 def normalize_arrays(

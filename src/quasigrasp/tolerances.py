@@ -83,7 +83,12 @@ class Tolerances:
         >>> float(DEFAULT_TOLERANCES.as_array()[RANK])
         1e-09
         """
-        return np.array([getattr(self, name) for name in _FLOATS])
+        arr = _ARRAYS.get(self)
+        if arr is None:
+            arr = _ARRAYS[self] = np.array([getattr(self, name) for name in _FLOATS])
+        return arr
 
+
+_ARRAYS: dict[Tolerances, np.ndarray] = {}
 
 DEFAULT_TOLERANCES = Tolerances()

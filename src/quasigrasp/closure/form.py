@@ -20,8 +20,12 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..grasp import Grasp, as_grasp, null_space, numerical_rank
-from ..lp import LinearProgram, LPStatus, solve
+from ..core import closure as core
+from ..core.jit import interpreted, resolve_engine
+from ..core.linalg import numerical_rank
+from ..grasp import Grasp, as_grasp
+from ..lp import LinearProgram
+from ..tolerances import Tolerances
 from ..validation import GraspInputError, as_matrix, as_vector
 
 __all__ = ["FormClosureResult", "Normalization", "form_closure", "unprevented_twist"]
@@ -89,29 +93,19 @@ class FormClosureResult:
 
 
 def form_closure_lp(w: FloatArray, normalization: Normalization | None = None) -> LinearProgram:
-    """The LP (25)–(28) in the engine's form; variables ``(c_1..c_nc, d)``."""
-    n_q, n_c = w.shape
-    cost = np.zeros(n_c + 1)
-    cost[-1] = -1.0  # maximise d
-    rows = [np.hstack([w, np.zeros((n_q, 1))]), np.hstack([np.eye(n_c), -np.ones((n_c, 1))])]
-    lower = [np.zeros(n_q), np.zeros(n_c)]
-    upper = [np.zeros(n_q), np.full(n_c, np.inf)]
-    col_lower = np.concatenate([np.full(n_c, -np.inf), [0.0]])
-    col_upper = np.full(n_c + 1, np.inf)
+    """The LP (25)–(28) as printed, in the engine's form; variables ``(c_1..c_nc, d)``
+    (:func:`quasigrasp.core.closure.form_closure_rows_lp`; the box as the rows ``+-c >= -1``)."""
+    n_c = w.shape[1]
     if normalization is None:
-        col_lower[:n_c] = -1.0
-        col_upper[:n_c] = 1.0
+        a, h = np.vstack([np.eye(n_c), -np.eye(n_c)]), -np.ones(2 * n_c)
     else:
-        k = normalization.A.shape[0]
-        rows.append(np.hstack([normalization.A, np.zeros((k, 1))]))
-        lower.append(normalization.h)
-        upper.append(np.full(k, np.inf))
-    return LinearProgram(cost, np.vstack(rows), np.concatenate(lower), np.concatenate(upper),
-                         col_lower, col_upper)
+        a, h = normalization.A, normalization.h
+    return LinearProgram(*interpreted(core.form_closure_rows_lp)(w, a, h))
 
 
-def unprevented_twist(w: FloatArray, engine: str = "highs", rtol: float = 1e-9) -> FloatArray | None:
-    """A unit twist z != 0 with ``W^T z >= 0`` (Theorem 1), or None if only z = 0 exists.
+def unprevented_twist(w: FloatArray, engine: str = "auto", rtol: float = 1e-9) -> FloatArray | None:
+    """A unit twist z != 0 with ``W^T z >= 0`` (Theorem 1), or None if only z = 0 exists
+    (:func:`quasigrasp.core.closure.unprevented_twist`).
 
     For full-rank W this is the LP  max 1^T s  s.t.  W^T z = s,  0 <= s <= 1;  for
     rank-deficient W any vector of the left null space serves. The twist is in the
@@ -120,33 +114,27 @@ def unprevented_twist(w: FloatArray, engine: str = "highs", rtol: float = 1e-9) 
     >>> unprevented_twist(np.array([[1.0, 0.0], [0.0, 1.0], [0.0, 0.0]]))
     array([0., 0., 1.])
     """
-    n_q, n_c = w.shape
-    left = null_space(w.T, rtol)
-    if left.shape[1] > 0:
-        z = left[:, 0]
-        return z / np.linalg.norm(z)
-    cost = np.concatenate([np.zeros(n_q), -np.ones(n_c)])
-    a = np.hstack([w.T, -np.eye(n_c)])
-    col_lower = np.concatenate([np.full(n_q, -np.inf), np.zeros(n_c)])
-    col_upper = np.concatenate([np.full(n_q, np.inf), np.ones(n_c)])
-    sol = solve(LinearProgram(cost, a, np.zeros(n_c), np.zeros(n_c), col_lower, col_upper), engine)
-    if sol.status is not LPStatus.OPTIMAL:
-        raise RuntimeError(f"certificate LP: solver returned {sol.status.value} {sol.message}")
-    if -sol.objective <= rtol:
-        return None
-    z = sol.x[:n_q]
-    return z / np.linalg.norm(z)
+    tols = Tolerances(rank=rtol).as_array()
+    out = np.zeros(w.shape[0])
+    run = core.unprevented_twist if resolve_engine(engine) == "fast" else interpreted(core.unprevented_twist)
+    st, found = run(np.ascontiguousarray(w, dtype=np.float64), tols, out)
+    if st != 0:
+        st, found = interpreted(core.unprevented_twist)(np.ascontiguousarray(w, dtype=np.float64), tols, out)
+    if st != 0:
+        raise RuntimeError(f"certificate LP: status {st}")
+    return out + 0.0 if found else None
 
 
 def form_closure(
     grasp: Grasp,
     normalization: tuple[ArrayLike, ArrayLike] | Normalization | None = None,
-    engine: str = "highs",
+    engine: str = "auto",
 ) -> FormClosureResult:
     """The form-closure test and measure d of eq (25)–(28).
 
     ``normalization`` is the paper's (28) as ``(A, h)`` with ``A c >= h``; by default the
-    box ``-1 <= c <= 1`` ("a cube with edges of length 2"), which reproduces Table I.
+    box ``-1 <= c <= 1`` ("a cube with edges of length 2"), which reproduces Table I. A thin
+    layer over :func:`quasigrasp.core.closure.form_closure_box` (the batch kernels run the same).
 
     >>> import math
     >>> a = 1.2
@@ -156,21 +144,31 @@ def form_closure(
     (True, 0.298)
     """
     grasp = as_grasp(grasp)
+    engine = resolve_engine(engine)
     tol = grasp.tolerances
     ng = grasp.normalized()
     w = ng.wrench_matrix
     n_q, n_c = w.shape
     normalization = Normalization.coerce(normalization, n_c)
-    rank = numerical_rank(w, tol.rank)
-    sol = solve(form_closure_lp(w, normalization), engine)
-    if sol.status is LPStatus.UNBOUNDED:
-        raise GraspInputError("normalization", "(A, h) does not bound the LP (28)")
-    if sol.status is not LPStatus.OPTIMAL:
-        raise RuntimeError(f"form-closure LP: solver returned {sol.status.value} {sol.message}")
-    d = max(0.0, float(sol.x[-1]))
-    c_null = np.where(np.abs(sol.x[:n_c]) < 1e-12, 0.0, sol.x[:n_c]) + 0.0
-    full_rank = rank == n_q
-    closed = full_rank and d > tol.positive
+    tols = tol.as_array()
+    c_null = np.zeros(n_c)
+    if normalization is None:
+        run = core.form_closure_single if engine == "fast" else interpreted(core.form_closure_single)
+        st, closed, d, full_rank = run(w, tols, True, c_null)
+        if st != 0:  # numerical trouble of the compiled simplex: the same core on HiGHS
+            st, closed, d, full_rank = interpreted(core.form_closure_single)(w, tols, True, c_null)
+    else:
+        run = core.form_closure_rows if engine == "fast" else interpreted(core.form_closure_rows)
+        st, closed, d, full_rank = run(w, normalization.A, normalization.h, tols, c_null)
+        if st not in (0, 2):
+            st, closed, d, full_rank = interpreted(core.form_closure_rows)(w, normalization.A, normalization.h,
+                                                                          tols, c_null)
+        if st == 2:
+            raise GraspInputError("normalization", "(A, h) does not bound the LP (28)")
+    if st != 0:
+        raise RuntimeError(f"form-closure LP: status {st}")
+    rank = int(interpreted(numerical_rank)(w, tol.rank))
+    c_null = np.where(np.abs(c_null) < tol.roundoff, 0.0, c_null) + 0.0
     if closed:
         reason = "the contacts admit strictly positive null-space intensities and W_n has full rank"
         certificate = None
@@ -189,12 +187,12 @@ def form_closure(
             phys = ng.twist_direction_to_physical(z)
             certificate = phys / np.linalg.norm(phys)
     return FormClosureResult(
-        form_closure=closed,
-        measure=d if closed else 0.0,
-        lp_measure=d,
+        form_closure=bool(closed),
+        measure=float(d) if closed else 0.0,
+        lp_measure=float(d),
         null_intensities=c_null,
         rank=rank,
-        full_rank=full_rank,
+        full_rank=bool(full_rank),
         certificate=certificate,
         reason=reason,
     )

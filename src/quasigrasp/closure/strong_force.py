@@ -26,6 +26,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ..core import closure as core
+from ..core.jit import interpreted, resolve_engine
 from ..grasp import Grasp, as_grasp
 from ..lp import LinearProgram, LPStatus, solve
 from ..validation import GraspInputError
@@ -42,29 +44,25 @@ __all__ = [
 FloatArray = NDArray[np.float64]
 
 
-def squeezable_contacts(w: FloatArray, engine: str = "highs", tol: float = 1e-9) -> NDArray[np.bool_]:
-    """Contacts i for which some c >= 0 with ``W c = 0`` has ``c_i > 0``, from one LP.
-
-    ``max 1^T t  s.t.  W c = 0,  c - t >= 0,  0 <= t <= 1,  c >= 0``: the set of null
-    vectors is a cone, so at the optimum t is exactly the indicator of the largest support.
+def squeezable_contacts(w: FloatArray, engine: str = "auto", tol: float = 1e-9) -> NDArray[np.bool_]:
+    """Contacts i for which some c >= 0 with ``W c = 0`` has ``c_i > 0`` (the largest support of
+    the nonnegative null vectors; :func:`quasigrasp.core.closure.squeezable_support`).
 
     >>> squeezable_contacts(np.array([[1.0, -1.0, 0.0], [0.0, 0.0, 1.0], [0.0, 0.0, 0.0]]))
     array([ True,  True, False])
     """
-    n_q, n_c = w.shape
-    cost = np.concatenate([np.zeros(n_c), -np.ones(n_c)])
-    a = np.vstack([np.hstack([w, np.zeros((n_q, n_c))]), np.hstack([np.eye(n_c), -np.eye(n_c)])])
-    row_lower = np.concatenate([np.zeros(n_q), np.zeros(n_c)])
-    row_upper = np.concatenate([np.zeros(n_q), np.full(n_c, np.inf)])
-    col_lower = np.zeros(2 * n_c)
-    col_upper = np.concatenate([np.full(n_c, np.inf), np.ones(n_c)])
-    sol = solve(LinearProgram(cost, a, row_lower, row_upper, col_lower, col_upper), engine)
-    if sol.status is not LPStatus.OPTIMAL:
-        raise RuntimeError(f"squeezable-contacts LP: solver returned {sol.status.value} {sol.message}")
-    return sol.x[n_c:] > 0.5
+    w = np.ascontiguousarray(w, dtype=np.float64)
+    support = np.zeros(w.shape[1], dtype=np.bool_)
+    run = core.squeezable_single if resolve_engine(engine) == "fast" else interpreted(core.squeezable_single)
+    st = run(w, tol, support)
+    if st != 0:  # numerical trouble of the compiled simplex: the same core on HiGHS
+        st = interpreted(core.squeezable_single)(w, tol, support)
+    if st != 0:
+        raise RuntimeError(f"squeezable-contacts LP: status {st}")
+    return support
 
 
-def max_null_intensities(w: FloatArray, engine: str = "highs") -> FloatArray:
+def max_null_intensities(w: FloatArray, engine: str = "auto") -> FloatArray:
     """For each contact i, ``max c_i  s.t.  W c = 0,  0 <= c <= 1`` (the paper's brute force
     after Table II, for nullity > 1). Positive entries are the squeezable contacts.
 
@@ -118,7 +116,7 @@ def strong_force_closure_lp(
 
 def two_stage_measure(
     w: FloatArray, support: NDArray[np.bool_], normalization: Normalization | None = None,
-    engine: str = "highs",
+    engine: str = "auto",
 ) -> tuple[float, FloatArray]:
     """Stage 2 of the quantitative test: ``max d`` with ``c_i >= d`` on ``support`` only."""
     n_q, n_c = w.shape
@@ -190,7 +188,7 @@ class StrongForceClosureResult:
 def strong_force_closure(
     grasp: Grasp,
     normalization: tuple[ArrayLike, ArrayLike] | Normalization | None = None,
-    engine: str = "highs",
+    engine: str = "auto",
     form: FormClosureResult | None = None,
     per_contact: bool = True,
 ) -> StrongForceClosureResult:
@@ -204,6 +202,7 @@ def strong_force_closure(
     (True, 2.0, [0.0, 0.7, 0.3, 1.0])
     """
     grasp = as_grasp(grasp)
+    engine = resolve_engine(engine)
     tol = grasp.tolerances
     ng = grasp.normalized()
     w = ng.wrench_matrix
@@ -211,38 +210,48 @@ def strong_force_closure(
     normalization = Normalization.coerce(normalization, n_c)
     if form is None:
         form = form_closure(grasp, normalization, engine)
-    c_row_n = -np.linalg.pinv(w) @ ng.external_wrench
-    residual = float(np.max(np.abs(w @ c_row_n + ng.external_wrench)))
-    in_equilibrium = residual <= max(tol.feasibility, 1e-7)
+    c_row_n = np.zeros(n_c)
+    squeeze = np.zeros(n_c, dtype=np.bool_)
+    c_null_box = np.zeros(n_c)
+    flags = np.zeros(4, dtype=np.bool_)
+    args = (w, ng.external_wrench, ng.force_scale, tol.as_array(), c_row_n, squeeze, c_null_box, flags)
+    st, objective = (core.strong_force_single if engine == "fast" else interpreted(core.strong_force_single))(*args)
+    if st != 0:  # numerical trouble of the compiled simplex: the same core on HiGHS
+        st, objective = interpreted(core.strong_force_single)(*args)
+    if st != 0:
+        raise RuntimeError(f"strong-force-closure LPs: status {st}")
+    in_equilibrium = bool(flags[core.FLAG_EQUILIBRIUM])
     nullity = n_c - form.rank
-    squeeze = squeezable_contacts(w, engine)
     negative = c_row_n < -tol.positive
-    covered = bool(np.all(squeeze[negative]))
     # the printed LP (37) takes c_row in the units of the grasp (c_row = -W^+ g_ext), so a
     # large g_ext can make it infeasible within the box (28) although Theorem 3 holds
     c_row = ng.intensity_to_physical(c_row_n)
-    sol = solve(strong_force_closure_lp(w, c_row, normalization), engine)
-    if sol.status is LPStatus.UNBOUNDED:
-        raise GraspInputError("normalization", "(A, h) does not bound the LP (28)")
-    lp_feasible = sol.status is LPStatus.OPTIMAL
-    objective = -sol.objective if lp_feasible else float("nan")
-    c_null = _clean(sol.x) if lp_feasible else None
-    if lp_feasible and abs(objective) <= tol.positive:
-        objective = 0.0
+    if normalization is None:
+        lp_feasible = bool(flags[core.FLAG_LP_FEASIBLE])
+        c_null = _clean(c_null_box) if lp_feasible else None
+    else:
+        sol = solve(strong_force_closure_lp(w, c_row, normalization), engine)
+        if sol.status is LPStatus.UNBOUNDED:
+            raise GraspInputError("normalization", "(A, h) does not bound the LP (28)")
+        lp_feasible = sol.status is LPStatus.OPTIMAL
+        objective = -sol.objective if lp_feasible else float("nan")
+        c_null = _clean(sol.x) if lp_feasible else None
+        if lp_feasible and abs(objective) <= tol.positive:
+            objective = 0.0
     measure, measure_c = two_stage_measure(w, squeeze, normalization, engine)
     per = max_null_intensities(w, engine) if per_contact else None
 
-    if form.form_closure:
-        sfc, reason = False, "the grasp has form closure (strong force closure excludes it)"
+    sfc = bool(flags[core.FLAG_STRONG])  # Theorem 3, decided by the core
+    if flags[core.FLAG_FORM_CLOSURE]:
+        reason = "the grasp has form closure (strong force closure excludes it)"
     elif not in_equilibrium:
-        sfc, reason = False, "no equilibrium: g_ext is not in the range of W_n"
+        reason = "no equilibrium: g_ext is not in the range of W_n"
     elif not squeeze.any():
-        sfc, reason = False, "no nonnegative null vector of W_n: no intensity can grow without bound"
-    elif not covered:
+        reason = "no nonnegative null vector of W_n: no intensity can grow without bound"
+    elif not sfc:
         bad = np.flatnonzero(negative & ~squeeze).tolist()
-        sfc, reason = False, f"c_row is negative on contacts {bad}, which cannot be squeezed"
+        reason = f"c_row is negative on contacts {bad}, which cannot be squeezed"
     else:
-        sfc = True
         reason = "contacts " + str(np.flatnonzero(squeeze).tolist()) + " can be squeezed without bound"
         if not lp_feasible:
             reason += " (the printed LP (37) is infeasible within the box (28) for this g_ext)"

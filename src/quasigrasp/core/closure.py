@@ -20,11 +20,24 @@ from numpy.typing import NDArray
 
 from ..tolerances import EQUILIBRIUM, FEASIBILITY, PINV_CUTOFF, POSITIVE, RANK
 from .jit import interpreted, jit, prange
-from .linalg import lstsq_min_norm, numerical_rank
+from .linalg import lstsq_min_norm, null_space_basis, numerical_rank
 from .lp import INFEASIBLE, OPTIMAL, UNBOUNDED, lp_solve, workspace
 
-__all__ = ["form_closure_batch", "form_closure_box", "form_closure_single", "interpreted", "squeezable_support",
-           "strong_force_batch", "strong_force_one", "strong_force_single", "unprevented_twist_lp"]
+__all__ = [
+    "form_closure_batch",
+    "form_closure_box",
+    "form_closure_rows",
+    "form_closure_rows_lp",
+    "form_closure_single",
+    "interpreted",
+    "squeezable_single",
+    "squeezable_support",
+    "strong_force_batch",
+    "strong_force_one",
+    "strong_force_single",
+    "unprevented_twist",
+    "unprevented_twist_lp",
+]
 
 FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]
@@ -74,14 +87,22 @@ def squeezable_support(w: FloatArray, tol_pos: float, ws: tuple[Any, ...], suppo
 
 
 @jit
-def form_closure_box(w: FloatArray, tols: FloatArray, ws: tuple[Any, ...], support: BoolArray, complete: bool,
-                     c_null: FloatArray) -> tuple[int, bool, float]:
-    """LP (25)–(28) with the box ``-1 <= c <= 1``, and the rank check; ``(status, closed, d)``.
+def squeezable_single(w: FloatArray, tol_pos: float, support: BoolArray) -> int:
+    """:func:`squeezable_support` (complete) with its own workspace."""
+    n_q, n_c = w.shape
+    return squeezable_support(w, tol_pos, workspace(n_q + 1, n_c + 1), support, n_c + 1)
 
-    Form closure needs rank n_q and every contact squeezable (some null vector positive on
-    it, hence one positive on all). ``complete``: first find the whole squeezable support
-    into ``support`` (strong force closure needs it) and skip the measure LP when it is not
-    every contact. ``c_null`` receives the optimal intensities (zero when the LP is skipped).
+
+@jit
+def form_closure_box(w: FloatArray, tols: FloatArray, ws: tuple[Any, ...], support: BoolArray, complete: bool,
+                     always_solve: bool, c_null: FloatArray) -> tuple[int, bool, float, bool]:
+    """LP (25)–(28) with the box ``-1 <= c <= 1``, and the rank check; ``(status, closed, d, full_rank)``.
+
+    Form closure needs rank n_q and d > 0 (every contact squeezable). ``d`` is the LP's
+    optimum (0 when the LP is skipped: rank-deficient W without ``always_solve``, or, with
+    ``complete``, a contact that cannot be squeezed). ``complete``: first find the whole
+    squeezable support into ``support`` (strong force closure needs it). ``c_null`` receives
+    the optimal intensities (zero when the LP is skipped).
 
     The LP (25)–(28) with the box has n_q + n_c rows. With ``c = (r 1 + v) / (1 + r)`` it is
     the same as ``max r  s.t.  W v + (W 1) r = 0,  0 <= v <= 1,  r >= 0`` (n_q rows only):
@@ -94,13 +115,14 @@ def form_closure_box(w: FloatArray, tols: FloatArray, ws: tuple[Any, ...], suppo
     if complete:
         st = squeezable_support(w, tols[POSITIVE], ws, support, n_c + 1)
         if st != OPTIMAL:
-            return st, False, np.nan
-    if numerical_rank(w, tols[RANK]) < n_q:
-        return OPTIMAL, False, 0.0
+            return st, False, np.nan, False
+    full_rank = numerical_rank(w, tols[RANK]) == n_q
+    if not full_rank and not always_solve:
+        return OPTIMAL, False, 0.0, False
     if complete:
         for j in range(n_c):
             if not support[j]:
-                return OPTIMAL, False, 0.0
+                return OPTIMAL, False, 0.0, full_rank
     nv = n_c + 1
     a = np.empty((n_q, nv))
     for i in range(n_q):
@@ -124,14 +146,65 @@ def form_closure_box(w: FloatArray, tols: FloatArray, ws: tuple[Any, ...], suppo
         for j in range(n_c):
             c_null[j] = 1.0
     elif st != OPTIMAL:
-        return st, False, np.nan
+        return st, False, np.nan, full_rank
     else:
         r = max(0.0, x[n_c])
         d = r / (1.0 + r)
         for j in range(n_c):
             c_null[j] = (r + x[j]) / (1.0 + r)
-    closed = d > tols[POSITIVE]
-    return OPTIMAL, closed, d if closed else 0.0
+    return OPTIMAL, full_rank and d > tols[POSITIVE], d, full_rank
+
+
+@jit
+def form_closure_rows_lp(w: FloatArray, a_norm: FloatArray, h_norm: FloatArray) -> tuple[FloatArray, ...]:
+    """The LP (25)–(28) as printed, with the normalisation (28) as rows ``A c >= h``; variables
+    ``(c, d)``: ``max d  s.t.  W c = 0,  c - d 1 >= 0,  A c >= h,  d >= 0``."""
+    n_q, n_c = w.shape
+    k = a_norm.shape[0]
+    rows = n_q + n_c + k
+    a = np.zeros((rows, n_c + 1))
+    rl = np.zeros(rows)
+    ru = np.zeros(rows)
+    for i in range(n_q):
+        for j in range(n_c):
+            a[i, j] = w[i, j]
+    for j in range(n_c):
+        a[n_q + j, j] = 1.0
+        a[n_q + j, n_c] = -1.0
+        ru[n_q + j] = np.inf
+    for i in range(k):
+        for j in range(n_c):
+            a[n_q + n_c + i, j] = a_norm[i, j]
+        rl[n_q + n_c + i] = h_norm[i]
+        ru[n_q + n_c + i] = np.inf
+    cost = np.zeros(n_c + 1)
+    cost[n_c] = -1.0
+    cl = np.full(n_c + 1, -np.inf)
+    cl[n_c] = 0.0
+    return cost, a, rl, ru, cl, np.full(n_c + 1, np.inf)
+
+
+@jit
+def form_closure_rows(w: FloatArray, a_norm: FloatArray, h_norm: FloatArray, tols: FloatArray,
+                      c_null: FloatArray) -> tuple[int, bool, float, bool]:
+    """:func:`form_closure_box` with the normalisation (28) ``A c >= h`` of the user (the LP as
+    printed, :func:`form_closure_rows_lp`); ``(status, closed, d, full_rank)``, status
+    ``UNBOUNDED`` when (A, h) does not bound the LP."""
+    n_q, n_c = w.shape
+    c, a, rl, ru, cl, cu = form_closure_rows_lp(w, a_norm, h_norm)
+    m, n = a.shape
+    ws = workspace(m, n)
+    x = np.empty(n)
+    y = np.empty(m)
+    z = np.empty(n)
+    full_rank = numerical_rank(w, tols[RANK]) == n_q
+    st = lp_solve(c, a, rl, ru, cl, cu, x, y, z, ws)
+    if st != OPTIMAL:
+        return st, False, np.nan, full_rank
+    for j in range(n_c):
+        c_null[j] = x[j]
+    d = max(0.0, x[n_c])
+    return OPTIMAL, full_rank and d > tols[POSITIVE], d, full_rank
 
 
 @jit
@@ -155,6 +228,41 @@ def unprevented_twist_lp(w: FloatArray) -> tuple[FloatArray, ...]:
     return cost, a, np.zeros(n_c), np.zeros(n_c), cl, cu
 
 
+@jit
+def unprevented_twist(w: FloatArray, tols: FloatArray, out: FloatArray) -> tuple[int, bool]:
+    """Into ``out``: a unit twist z != 0 with ``W^T z >= 0`` (Theorem 1) when one exists beyond
+    tolerance; ``(status, found)``. Rank-deficient W: a vector of the left null space; else
+    :func:`unprevented_twist_lp`."""
+    n_q, n_c = w.shape
+    left = null_space_basis(np.ascontiguousarray(w.T), tols[RANK])
+    if left.shape[1] > 0:
+        norm = 0.0
+        for k in range(n_q):
+            norm += left[k, 0] ** 2
+        for k in range(n_q):
+            out[k] = left[k, 0] / np.sqrt(norm)
+        return OPTIMAL, True
+    c, a, rl, ru, cl, cu = unprevented_twist_lp(w)
+    m, n = a.shape
+    x = np.empty(n)
+    y = np.empty(m)
+    z = np.empty(n)
+    st = lp_solve(c, a, rl, ru, cl, cu, x, y, z, workspace(m, n))
+    if st != OPTIMAL:
+        return st, False
+    total = 0.0
+    norm = 0.0
+    for i in range(n_c):
+        total += x[n_q + i]
+    for k in range(n_q):
+        norm += x[k] ** 2
+    if total <= tols[RANK] or norm == 0.0:
+        return OPTIMAL, False
+    for k in range(n_q):
+        out[k] = x[k] / np.sqrt(norm)
+    return OPTIMAL, True
+
+
 # entries of strong_force_one's ``flags`` output
 FLAG_FORM_CLOSURE, FLAG_EQUILIBRIUM, FLAG_LP_FEASIBLE, FLAG_STRONG = range(4)
 
@@ -175,7 +283,7 @@ def strong_force_one(w: FloatArray, g: FloatArray, force_scale: float, tols: Flo
     n_q, n_c = w.shape
     for k in range(flags.size):
         flags[k] = False
-    st, closed, _ = form_closure_box(w, tols, ws, support, True, c_null)
+    st, closed, _, _ = form_closure_box(w, tols, ws, support, True, False, c_null)
     if st != OPTIMAL:
         return st, np.nan
     x = lstsq_min_norm(w, g, tols[PINV_CUTOFF])
@@ -230,11 +338,13 @@ def strong_force_single(w: FloatArray, g: FloatArray, force_scale: float, tols: 
 
 
 @jit
-def form_closure_single(w: FloatArray, tols: FloatArray, c_null: FloatArray) -> tuple[int, bool, float]:
+def form_closure_single(w: FloatArray, tols: FloatArray, always_solve: bool, c_null: FloatArray
+                        ) -> tuple[int, bool, float, bool]:
     """:func:`form_closure_box` (measure only) with its own workspace."""
     n_q, n_c = w.shape
     support = np.empty(n_c, dtype=np.bool_)
-    return form_closure_box(w, tols, workspace(n_c + n_q + 1, 2 * n_c + n_q + 1), support, False, c_null)
+    return form_closure_box(w, tols, workspace(n_c + n_q + 1, 2 * n_c + n_q + 1), support, False, always_solve,
+                            c_null)
 
 
 @jit(parallel=True)
@@ -247,10 +357,10 @@ def form_closure_batch(w: FloatArray, tols: FloatArray, nchunks: int, status: ND
         support = np.empty(n_c, dtype=np.bool_)
         c_null = np.empty(n_c)
         for i in range(ch, nb, nchunks):
-            st, cl, d = form_closure_box(w[i], tols, ws, support, False, c_null)
+            st, cl, d, _ = form_closure_box(w[i], tols, ws, support, False, False, c_null)
             status[i] = st
             closed[i] = cl
-            measure[i] = d
+            measure[i] = d if cl else 0.0
 
 
 @jit(parallel=True)
@@ -276,7 +386,10 @@ def warm_up() -> None:
     w = np.array([[0.0, 0.0, 1.0, -1.0], [1.0, 1.0, 0.0, 0.0], [-1.0, 0.0, 1.0, 0.0]])
     g = np.array([0.0, -1.0, 0.0])
     tols = np.full(7, 1e-9)
-    form_closure_single(w, tols, np.empty(4))
+    form_closure_single(w, tols, True, np.empty(4))
+    squeezable_single(w, 1e-9, np.empty(4, dtype=np.bool_))
+    form_closure_rows(w, -np.eye(4), -np.ones(4), tols, np.empty(4))
+    unprevented_twist(w, tols, np.empty(3))
     strong_force_single(w, g, 1.0, tols, np.empty(4), np.empty(4, dtype=np.bool_), np.empty(4),
                         np.empty(4, dtype=np.bool_))
     form_closure_batch(w[None], tols, 1, np.empty(1, dtype=np.int8), np.empty(1, dtype=np.bool_), np.empty(1))

@@ -446,6 +446,9 @@ def power_residual(g: FloatArray, q_dot: FloatArray, b: FloatArray, c: FloatArra
     >>> float(power_residual(np.array([0.0, -1.0, 0.0]), np.zeros(3), np.zeros(2), np.ones(2)))
     0.0
     """
+    if np.ndim(g) == 1:  # one grasp: dot products (4x faster than the reductions below)
+        scale = 1.0 + float(np.abs(g) @ np.abs(q_dot)) + float(np.abs(b) @ np.abs(c))
+        return np.float64(abs(float(-(g @ q_dot)) - float(b @ c)) / scale)
     power = -np.sum(g * q_dot, axis=-1)
     hand = np.sum(b * c, axis=-1)
     scale = 1.0 + np.sum(np.abs(g) * np.abs(q_dot), axis=-1) + np.sum(np.abs(b) * np.abs(c), axis=-1)

@@ -21,7 +21,12 @@ def register_engine(name: str, func: Callable[[LinearProgram], LPSolution]) -> N
 
 
 def solve(problem: LinearProgram, engine: str = "highs") -> LPSolution:
-    """Solve ``problem`` with the named engine ("highs" is always there)."""
+    """Solve ``problem`` with the named engine ("highs" is always there; "auto" is "fast" where
+    numba is present, else "highs")."""
+    if engine == "auto":
+        from ..core.jit import resolve_engine
+
+        engine = resolve_engine(engine)
     if engine == "highs":
         from .highs import solve_highs
 

@@ -192,7 +192,8 @@ def predict_motion(grasp: Grasp, engine: str = "auto", tie_break: str = "auto") 
     n_q = w.shape[0]
     r_factor, metric_name = tie_break_factor(grasp, ng, "norm" if tie_break == "lp" else tie_break)
     code, out = run_core_motion(w, g, b, r_factor, grasp.tolerances.as_array(), engine, True, tie_break == "lp")
-    x_rep, x_lp, c, maint, active, free, info, cert = out
+    x_rep, x_lp, c, maint, active, free, info_arr, cert = out
+    info = info_arr.tolist()
     if code == core.NUMERICAL_TROUBLE:
         raise RuntimeError("motion: the LP engines met numerical trouble on this grasp")
     if code == core.INFEASIBLE_MOTION:
@@ -231,13 +232,13 @@ def predict_motion(grasp: Grasp, engine: str = "auto", tie_break: str = "auto") 
         MotionStatus.FIRST_ORDER_STABLE if unique else MotionStatus.INDETERMINATE,
         q_dot,
         forces,
-        tuple("maintained" if t else "breaking" for t in maint),
+        tuple("maintained" if t else "breaking" for t in maint.tolist()),
         tie_break=used,
         power=power,
         hand_power=hand_power,
         power_residual=float(core.power_residual(grasp.external_wrench, q_dot, grasp.hand_normal_velocity, forces)),
-        active_contacts=tuple(int(i) for i in np.flatnonzero(active)),
-        tight_contacts=tuple(int(i) for i in np.flatnonzero(maint)),
+        active_contacts=tuple(np.flatnonzero(active).tolist()),
+        tight_contacts=tuple(np.flatnonzero(maint).tolist()),
         free_directions=free_phys,
         free_dimension=k_free,
         corollary_5_2=bool(info[core.INFO_COROLLARY_5_2]),
