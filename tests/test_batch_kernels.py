@@ -24,6 +24,7 @@ import numpy as np
 import pytest
 
 from quasigrasp import batch_kernels as bk
+from quasigrasp.core.jit import HAVE_NUMBA
 from quasigrasp.closure.form import form_closure
 from quasigrasp.closure.strong_force import strong_force_closure
 from quasigrasp.grasp import Grasp
@@ -217,7 +218,7 @@ def test_predict_motion_batch_small_cases() -> None:
     assert r.status.tolist() == [bk.INDETERMINATE, bk.INFEASIBLE_MOTION, bk.UNSTABLE]
     assert np.allclose(r.object_velocity[0], 0.0)
     assert np.isnan(r.object_velocity[1:]).all() and not r.maintained[1:].any()
-    assert not r.fallback.any()
+    assert r.fallback.all() if not HAVE_NUMBA else not r.fallback.any()  # HiGHS runs all without numba
     # engine="highs" is the reference loop
     h = bk.predict_motion_batch(np.stack([floor, fingers, floor]), [[0, -1, 0], [0, 0, 0], [1, 0, 0]],
                                 [[0, 0], [0.1, 0.1], [0, 0]], engine="highs")

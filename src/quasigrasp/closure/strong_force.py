@@ -220,6 +220,7 @@ def strong_force_closure(
         st, objective = interpreted(core.strong_force_single)(*args)
     if st != 0:
         raise RuntimeError(f"strong-force-closure LPs: status {st}")
+    objective = float(objective)
     in_equilibrium = bool(flags[core.FLAG_EQUILIBRIUM])
     nullity = n_c - form.rank
     negative = c_row_n < -tol.positive

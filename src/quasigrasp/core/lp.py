@@ -13,7 +13,7 @@ Status codes: ``OPTIMAL`` 0, ``INFEASIBLE`` 1, ``UNBOUNDED`` 2, ``ITERATION_LIMI
 >>> x, y, z = np.empty(2), np.empty(1), np.empty(2)
 >>> c = np.array([-1.0, -1.0]); A = np.array([[1.0, 2.0]])
 >>> st = interpreted(lp_solve)(c, A, np.array([-np.inf]), np.array([4.0]), np.zeros(2),
-...                            np.array([3.0, np.inf]), x, y, z, workspace(1, 2))
+...                            np.array([3.0, np.inf]), x, y, z, interpreted(workspace)(1, 2))
 >>> st, x.round(9).tolist()
 (0, [3.0, 0.5])
 """
@@ -75,18 +75,8 @@ def lp_solve(c: np.ndarray, A: np.ndarray, rl: np.ndarray, ru: np.ndarray, cl: n
 def lp_solve_highs(c: np.ndarray, A: np.ndarray, rl: np.ndarray, ru: np.ndarray, cl: np.ndarray, cu: np.ndarray,
                    x: np.ndarray, y: np.ndarray, z: np.ndarray, ws: object = None) -> int:
     """:func:`lp_solve` by HiGHS (the workspace is ignored): what the interpreted core calls."""
-    try:
-        from ..lp.highs import solve_highs_arrays
-    except ImportError:  # transitional
-        from ..lp.highs import solve_highs
-        from ..lp.problem import LinearProgram, LPStatus
+    from ..lp.highs import solve_highs_arrays
 
-        s = solve_highs(LinearProgram(c, A, rl, ru, cl, cu))
-        code = {LPStatus.OPTIMAL: 0, LPStatus.INFEASIBLE: 1, LPStatus.UNBOUNDED: 2}.get(s.status, 4)
-        x[:] = s.x
-        y[:] = s.row_dual
-        z[:] = s.col_dual
-        return code
     st, xx, yy, zz, _, _ = solve_highs_arrays(c, A, rl, ru, cl, cu)
     x[:] = xx
     y[:] = yy
