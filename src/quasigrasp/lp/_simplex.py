@@ -35,7 +35,6 @@ import numpy as np
 
 from ..core.jit import HAVE_NUMBA, jit
 
-
 __all__ = [
     "HAVE_NUMBA",
     "INFEASIBLE",
