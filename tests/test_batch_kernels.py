@@ -24,9 +24,9 @@ import numpy as np
 import pytest
 
 from quasigrasp import batch_kernels as bk
-from quasigrasp.core.jit import HAVE_NUMBA
 from quasigrasp.closure.form import form_closure
 from quasigrasp.closure.strong_force import strong_force_closure
+from quasigrasp.core.jit import HAVE_NUMBA
 from quasigrasp.grasp import Grasp
 from quasigrasp.motion.velocity import predict_motion
 

@@ -272,7 +272,7 @@ def form_closure_batch(W: ArrayLike, *, tolerances: Tolerances = DEFAULT_TOLERAN
     """
     w, _, _ = _check(W, None, None, False, False)
     engine = resolve_engine(engine)
-    nb, n_q, n_c = w.shape
+    nb, _, n_c = w.shape
     norm = normalize_arrays(w, length_scale=_length_scales(length_scale, w.shape[0]))
     status = np.full(nb, NUMERICAL_TROUBLE, dtype=np.int8)
     closed = np.zeros(nb, dtype=np.bool_)
@@ -310,7 +310,7 @@ def strong_force_closure_batch(W: ArrayLike, g: ArrayLike, *, tolerances: Tolera
     """
     w, gv, _ = _check(W, g, None, True, False)
     engine = resolve_engine(engine)
-    nb, n_q, n_c = w.shape
+    nb, _, n_c = w.shape
     norm = normalize_arrays(w, gv, length_scale=_length_scales(length_scale, w.shape[0]))
     status = np.full(nb, NUMERICAL_TROUBLE, dtype=np.int8)
     sfc = np.zeros(nb, dtype=np.bool_)

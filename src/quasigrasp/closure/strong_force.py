@@ -64,21 +64,29 @@ def squeezable_contacts(w: FloatArray, engine: str = "auto", tol: float = 1e-9) 
 
 def max_null_intensities(w: FloatArray, engine: str = "auto") -> FloatArray:
     """For each contact i, ``max c_i  s.t.  W c = 0,  0 <= c <= 1`` (the paper's brute force
-    after Table II, for nullity > 1). Positive entries are the squeezable contacts.
+    after Table II, for nullity > 1; :func:`quasigrasp.core.closure.max_null_intensities`).
+    Positive entries are the squeezable contacts.
 
     >>> max_null_intensities(np.array([[1.0, -1.0], [0.0, 0.0], [0.0, 0.0]]))
     array([1., 1.])
     """
-    n_q, n_c = w.shape
-    out = np.zeros(n_c)
-    for i in range(n_c):
-        cost = np.zeros(n_c)
-        cost[i] = -1.0
-        sol = solve(LinearProgram(cost, w, np.zeros(n_q), np.zeros(n_q), np.zeros(n_c), np.ones(n_c)), engine)
-        if sol.status is not LPStatus.OPTIMAL:
-            raise RuntimeError(f"max-null-intensity LP {i}: solver returned {sol.status.value}")
-        out[i] = max(0.0, -sol.objective)
-    return out
+    w = np.ascontiguousarray(w, dtype=np.float64)
+    out = np.zeros(w.shape[1])
+    st = _run(core.max_null_intensities, engine, w, out)
+    if st != 0:
+        raise RuntimeError(f"max-null-intensity LPs: status {st}")
+    return out + 0.0
+
+
+def _run(func: object, engine: str, *args: object) -> int:
+    """``func`` of the core on ``engine``; the first result is a status, and numerical trouble of
+    the compiled simplex re-runs it on HiGHS."""
+    if resolve_engine(engine) == "fast":
+        result = func(*args)  # type: ignore[operator]
+        st = result if isinstance(result, int) else result[0]
+        if st in (0, 1, 2):
+            return result  # type: ignore[return-value]
+    return interpreted(func)(*args)
 
 
 def _box_or_rows(
@@ -118,28 +126,20 @@ def two_stage_measure(
     w: FloatArray, support: NDArray[np.bool_], normalization: Normalization | None = None,
     engine: str = "auto",
 ) -> tuple[float, FloatArray]:
-    """Stage 2 of the quantitative test: ``max d`` with ``c_i >= d`` on ``support`` only."""
-    n_q, n_c = w.shape
-    if not support.any():
-        return 0.0, np.zeros(n_c)
-    rows, lo, up, col_lower, col_upper = _box_or_rows(n_c, normalization, np.zeros(n_c))
-    k = int(support.sum())
-    sel = np.zeros((k, n_c))
-    sel[np.arange(k), np.flatnonzero(support)] = 1.0
-    blocks = [np.hstack([w, np.zeros((n_q, 1))]), np.hstack([sel, -np.ones((k, 1))])]
-    blocks += [np.hstack([r, np.zeros((r.shape[0], 1))]) for r in rows]
-    row_lower = np.concatenate([np.zeros(n_q), np.zeros(k), *lo])
-    row_upper = np.concatenate([np.zeros(n_q), np.full(k, np.inf), *up])
-    cost = np.zeros(n_c + 1)
-    cost[-1] = -1.0
-    lp = LinearProgram(cost, np.vstack(blocks), row_lower, row_upper,
-                       np.concatenate([col_lower, [0.0]]), np.concatenate([col_upper, [np.inf]]))
-    sol = solve(lp, engine)
-    if sol.status is LPStatus.UNBOUNDED:
+    """Stage 2 of the quantitative test: ``max d`` with ``c_i >= d`` on ``support`` only
+    (:func:`quasigrasp.core.closure.two_stage_measure`)."""
+    n_c = w.shape[1]
+    c = np.zeros(n_c)
+    if normalization is None:
+        args = (w, np.asarray(support, dtype=np.bool_), np.zeros((0, n_c)), np.zeros(0), True, c)
+    else:
+        args = (w, np.asarray(support, dtype=np.bool_), normalization.A, normalization.h, False, c)
+    st, d = _run(core.two_stage_measure, engine, *args)  # type: ignore[misc]
+    if st == 2:
         raise GraspInputError("normalization", "(A, h) does not bound the LP (28)")
-    if sol.status is not LPStatus.OPTIMAL:
-        raise RuntimeError(f"two-stage measure LP: solver returned {sol.status.value}")
-    return max(0.0, float(sol.x[-1])), _clean(sol.x[:n_c])
+    if st != 0:
+        raise RuntimeError(f"two-stage measure LP: status {st}")
+    return float(d), _clean(c)
 
 
 @dataclass(frozen=True)

@@ -329,6 +329,83 @@ def strong_force_one(w: FloatArray, g: FloatArray, force_scale: float, tols: Flo
 
 
 @jit
+def two_stage_measure(w: FloatArray, support: BoolArray, a_norm: FloatArray, h_norm: FloatArray, box: bool,
+                      c_out: FloatArray) -> tuple[int, float]:
+    """Stage 2 of the quantitative strong-force-closure test: ``max d  s.t.  W c = 0,
+    c_i >= d (i in support),  c >= 0`` and the normalisation (28): the box ``c <= 1`` or the
+    rows ``A c >= h``; ``(status, d)`` with the optimal c in ``c_out``."""
+    n_q, n_c = w.shape
+    for j in range(n_c):
+        c_out[j] = 0.0
+    k = 0
+    for j in range(n_c):
+        if support[j]:
+            k += 1
+    if k == 0:
+        return OPTIMAL, 0.0
+    kr = 0 if box else a_norm.shape[0]
+    rows = n_q + k + kr
+    a = np.zeros((rows, n_c + 1))
+    rl = np.zeros(rows)
+    ru = np.zeros(rows)
+    for i in range(n_q):
+        for j in range(n_c):
+            a[i, j] = w[i, j]
+    r = n_q
+    for j in range(n_c):
+        if support[j]:
+            a[r, j] = 1.0
+            a[r, n_c] = -1.0
+            ru[r] = np.inf
+            r += 1
+    for i in range(kr):
+        for j in range(n_c):
+            a[r + i, j] = a_norm[i, j]
+        rl[r + i] = h_norm[i]
+        ru[r + i] = np.inf
+    cost = np.zeros(n_c + 1)
+    cost[n_c] = -1.0
+    cl = np.zeros(n_c + 1)
+    cu = np.full(n_c + 1, np.inf)
+    if box:
+        for j in range(n_c):
+            cu[j] = 1.0
+    x = np.empty(n_c + 1)
+    y = np.empty(rows)
+    z = np.empty(n_c + 1)
+    st = lp_solve(cost, a, rl, ru, cl, cu, x, y, z, workspace(rows, n_c + 1))
+    if st != OPTIMAL:
+        return st, np.nan
+    for j in range(n_c):
+        c_out[j] = x[j]
+    return OPTIMAL, max(0.0, x[n_c])
+
+
+@jit
+def max_null_intensities(w: FloatArray, out: FloatArray) -> int:
+    """The paper's brute force after Table II: for each contact i, ``max c_i  s.t.  W c = 0,
+    0 <= c <= 1`` into ``out``; the status (one workspace for the whole family)."""
+    n_q, n_c = w.shape
+    ws = workspace(n_q, n_c)
+    zero = np.zeros(n_q)
+    lo = np.zeros(n_c)
+    hi = np.ones(n_c)
+    cost = np.zeros(n_c)
+    x = np.empty(n_c)
+    y = np.empty(n_q)
+    z = np.empty(n_c)
+    wc = np.ascontiguousarray(w)
+    for i in range(n_c):
+        cost[i] = -1.0
+        st = lp_solve(cost, wc, zero, zero, lo, hi, x, y, z, ws)
+        cost[i] = 0.0
+        if st != OPTIMAL:
+            return st
+        out[i] = max(0.0, x[i])
+    return OPTIMAL
+
+
+@jit
 def strong_force_single(w: FloatArray, g: FloatArray, force_scale: float, tols: FloatArray, c_row: FloatArray,
                         support: BoolArray, c_null: FloatArray, flags: BoolArray) -> tuple[int, float]:
     """:func:`strong_force_one` with its own workspace."""
@@ -387,6 +464,8 @@ def warm_up() -> None:
     g = np.array([0.0, -1.0, 0.0])
     tols = np.full(7, 1e-9)
     form_closure_single(w, tols, True, np.empty(4))
+    two_stage_measure(w, np.ones(4, dtype=np.bool_), np.zeros((0, 4)), np.zeros(0), True, np.empty(4))
+    max_null_intensities(w, np.empty(4))
     squeezable_single(w, 1e-9, np.empty(4, dtype=np.bool_))
     form_closure_rows(w, -np.eye(4), -np.ones(4), tols, np.empty(4))
     unprevented_twist(w, tols, np.empty(3))
