@@ -78,7 +78,7 @@ def _json_safe(value: Any) -> Any:
 
 def analyze(
     grasp: Grasp,
-    engine: str = "highs",
+    engine: str = "auto",
     normalization: tuple[Any, Any] | Normalization | None = None,
     tie_break: str = "auto",
     second_order: str | None = None,

@@ -78,19 +78,21 @@ def normalize_arrays(
     gv = np.zeros((nb, n_q)) if g is None else np.asarray(g, dtype=np.float64).reshape(nb, n_q)
     bv = np.zeros((nb, n_c)) if b is None else np.asarray(b, dtype=np.float64).reshape(nb, n_c)
     nf = 2 if n_q == 3 else 3
-    force_part = np.abs(w[:, :nf]).max(axis=(1, 2))
-    moment_part = np.abs(w[:, nf:]).max(axis=(1, 2))
     if length_scale is None:
+        aw = np.abs(w)
+        force_part = aw[:, :nf].max(axis=(1, 2))
+        moment_part = aw[:, nf:].max(axis=(1, 2))
         with np.errstate(divide="ignore", invalid="ignore"):
             length = np.where(moment_part <= 1e-12 * force_part, 1.0, moment_part / force_part)
     else:
-        length = np.broadcast_to(np.asarray(length_scale, dtype=np.float64), (nb,)).copy()
+        length = np.asarray(length_scale, dtype=np.float64)
+        length = np.full(nb, float(length)) if length.ndim == 0 else length.reshape(nb).copy()
     row_scale = np.ones((nb, n_q))
     row_scale[:, nf:] = 1.0 / length[:, None]
     wn = row_scale[:, :, None] * w
     gs = row_scale * gv
     force = np.abs(gs).max(axis=1)
-    force = np.where(force > 0.0, force, 1.0)
+    force[force == 0.0] = 1.0
     vel = np.abs(bv).max(axis=1) if n_c else np.ones(nb)
-    vel = np.where(vel > 0.0, vel, 1.0)
+    vel[vel == 0.0] = 1.0
     return NormalizedArrays(wn, gs / force[:, None], bv / vel[:, None], length, force, vel, row_scale)

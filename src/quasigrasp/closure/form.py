@@ -22,10 +22,9 @@ from numpy.typing import ArrayLike, NDArray
 
 from ..core import closure as core
 from ..core.jit import interpreted, resolve_engine
-from ..core.linalg import numerical_rank
 from ..grasp import Grasp, as_grasp
 from ..lp import LinearProgram
-from ..tolerances import Tolerances
+from ..tolerances import DEFAULT_TOLERANCES, Tolerances
 from ..validation import GraspInputError, as_matrix, as_vector
 
 __all__ = ["FormClosureResult", "Normalization", "form_closure", "unprevented_twist"]
@@ -114,12 +113,16 @@ def unprevented_twist(w: FloatArray, engine: str = "auto", rtol: float = 1e-9) -
     >>> unprevented_twist(np.array([[1.0, 0.0], [0.0, 1.0], [0.0, 0.0]]))
     array([0., 0., 1.])
     """
-    tols = Tolerances(rank=rtol).as_array()
+    tols = (DEFAULT_TOLERANCES if rtol == DEFAULT_TOLERANCES.rank else Tolerances(rank=rtol)).as_array()
+    return _unprevented_twist(np.ascontiguousarray(w, dtype=np.float64), tols, resolve_engine(engine))
+
+
+def _unprevented_twist(w: FloatArray, tols: FloatArray, engine: str) -> FloatArray | None:
     out = np.zeros(w.shape[0])
-    run = core.unprevented_twist if resolve_engine(engine) == "fast" else interpreted(core.unprevented_twist)
-    st, found = run(np.ascontiguousarray(w, dtype=np.float64), tols, out)
-    if st != 0:
-        st, found = interpreted(core.unprevented_twist)(np.ascontiguousarray(w, dtype=np.float64), tols, out)
+    run = core.unprevented_twist if engine == "fast" else interpreted(core.unprevented_twist)
+    st, found = run(w, tols, out)
+    if st != 0:  # numerical trouble of the compiled simplex: the same core on HiGHS
+        st, found = interpreted(core.unprevented_twist)(w, tols, out)
     if st != 0:
         raise RuntimeError(f"certificate LP: status {st}")
     return out + 0.0 if found else None
@@ -154,20 +157,21 @@ def form_closure(
     c_null = np.zeros(n_c)
     if normalization is None:
         run = core.form_closure_single if engine == "fast" else interpreted(core.form_closure_single)
-        st, closed, d, full_rank = run(w, tols, True, c_null)
+        st, closed, d, rank = run(w, tols, True, c_null)
         if st != 0:  # numerical trouble of the compiled simplex: the same core on HiGHS
-            st, closed, d, full_rank = interpreted(core.form_closure_single)(w, tols, True, c_null)
+            st, closed, d, rank = interpreted(core.form_closure_single)(w, tols, True, c_null)
     else:
         run = core.form_closure_rows if engine == "fast" else interpreted(core.form_closure_rows)
-        st, closed, d, full_rank = run(w, normalization.A, normalization.h, tols, c_null)
+        st, closed, d, rank = run(w, normalization.A, normalization.h, tols, c_null)
         if st not in (0, 2):
-            st, closed, d, full_rank = interpreted(core.form_closure_rows)(w, normalization.A, normalization.h,
-                                                                          tols, c_null)
+            st, closed, d, rank = interpreted(core.form_closure_rows)(w, normalization.A, normalization.h, tols,
+                                                                     c_null)
         if st == 2:
             raise GraspInputError("normalization", "(A, h) does not bound the LP (28)")
     if st != 0:
         raise RuntimeError(f"form-closure LP: status {st}")
-    rank = int(interpreted(numerical_rank)(w, tol.rank))
+    rank = int(rank)
+    full_rank = rank == n_q
     c_null = np.where(np.abs(c_null) < tol.roundoff, 0.0, c_null) + 0.0
     if closed:
         reason = "the contacts admit strictly positive null-space intensities and W_n has full rank"
@@ -179,7 +183,7 @@ def form_closure(
             reason = f"{n_c} contacts <= n_q = {n_q}: W_n has no strictly positive null vector"
         else:
             reason = "no strictly positive intensities in the null space of W_n (d = 0)"
-        z = unprevented_twist(w, engine, tol.rank)
+        z = _unprevented_twist(w, tols, engine)
         if z is None:  # d within tolerance of 0 on both sides: the grasp is on the boundary
             certificate = None
             reason += " (on the boundary: no unprevented twist above tolerance either)"

@@ -82,8 +82,10 @@ def render_report(result: GraspAnalysis, name: str = "") -> str:
 @click.command("analyze")
 @click.argument("file", type=click.Path(dir_okay=False, path_type=str))
 @click.option("--json", "as_json", is_flag=True, help="Print SPEC.md's JSON object.")
-@click.option("--engine", type=click.Choice(["highs", "fast"]), default="highs", show_default=True,
-              help="LP engine.")
+@click.option("--engine", type=click.Choice(["highs", "fast", "auto"]), default="highs", show_default=True,
+              help="The analysis core interpreted with HiGHS (no compilation: one grasp in about 0.2 s "
+                   "from process start), or compiled ('fast', 'auto': loading numba and the compiled core "
+                   "costs about 0.7 s per process, paid back over many grasps). Same answers.")
 @click.option("--tie-break", type=click.Choice(["auto", "kinetic_energy", "norm", "lp"]), default="auto",
               show_default=True, help="Which q_dot to report when it is not unique.")
 @click.option("--second-order", type=click.Choice(["object_faces", "hand_faces"]), default=None,

@@ -95,8 +95,8 @@ def squeezable_single(w: FloatArray, tol_pos: float, support: BoolArray) -> int:
 
 @jit
 def form_closure_box(w: FloatArray, tols: FloatArray, ws: tuple[Any, ...], support: BoolArray, complete: bool,
-                     always_solve: bool, c_null: FloatArray) -> tuple[int, bool, float, bool]:
-    """LP (25)–(28) with the box ``-1 <= c <= 1``, and the rank check; ``(status, closed, d, full_rank)``.
+                     always_solve: bool, c_null: FloatArray) -> tuple[int, bool, float, int]:
+    """LP (25)–(28) with the box ``-1 <= c <= 1``, and the rank check; ``(status, closed, d, rank)``.
 
     Form closure needs rank n_q and d > 0 (every contact squeezable). ``d`` is the LP's
     optimum (0 when the LP is skipped: rank-deficient W without ``always_solve``, or, with
@@ -115,14 +115,15 @@ def form_closure_box(w: FloatArray, tols: FloatArray, ws: tuple[Any, ...], suppo
     if complete:
         st = squeezable_support(w, tols[POSITIVE], ws, support, n_c + 1)
         if st != OPTIMAL:
-            return st, False, np.nan, False
-    full_rank = numerical_rank(w, tols[RANK]) == n_q
+            return st, False, np.nan, 0
+    rank = numerical_rank(w, tols[RANK])
+    full_rank = rank == n_q
     if not full_rank and not always_solve:
-        return OPTIMAL, False, 0.0, False
+        return OPTIMAL, False, 0.0, rank
     if complete:
         for j in range(n_c):
             if not support[j]:
-                return OPTIMAL, False, 0.0, full_rank
+                return OPTIMAL, False, 0.0, rank
     nv = n_c + 1
     a = np.empty((n_q, nv))
     for i in range(n_q):
@@ -146,13 +147,13 @@ def form_closure_box(w: FloatArray, tols: FloatArray, ws: tuple[Any, ...], suppo
         for j in range(n_c):
             c_null[j] = 1.0
     elif st != OPTIMAL:
-        return st, False, np.nan, full_rank
+        return st, False, np.nan, rank
     else:
         r = max(0.0, x[n_c])
         d = r / (1.0 + r)
         for j in range(n_c):
             c_null[j] = (r + x[j]) / (1.0 + r)
-    return OPTIMAL, full_rank and d > tols[POSITIVE], d, full_rank
+    return OPTIMAL, full_rank and d > tols[POSITIVE], d, rank
 
 
 @jit
@@ -186,9 +187,9 @@ def form_closure_rows_lp(w: FloatArray, a_norm: FloatArray, h_norm: FloatArray) 
 
 @jit
 def form_closure_rows(w: FloatArray, a_norm: FloatArray, h_norm: FloatArray, tols: FloatArray,
-                      c_null: FloatArray) -> tuple[int, bool, float, bool]:
+                      c_null: FloatArray) -> tuple[int, bool, float, int]:
     """:func:`form_closure_box` with the normalisation (28) ``A c >= h`` of the user (the LP as
-    printed, :func:`form_closure_rows_lp`); ``(status, closed, d, full_rank)``, status
+    printed, :func:`form_closure_rows_lp`); ``(status, closed, d, rank)``, status
     ``UNBOUNDED`` when (A, h) does not bound the LP."""
     n_q, n_c = w.shape
     c, a, rl, ru, cl, cu = form_closure_rows_lp(w, a_norm, h_norm)
@@ -197,14 +198,14 @@ def form_closure_rows(w: FloatArray, a_norm: FloatArray, h_norm: FloatArray, tol
     x = np.empty(n)
     y = np.empty(m)
     z = np.empty(n)
-    full_rank = numerical_rank(w, tols[RANK]) == n_q
+    rank = numerical_rank(w, tols[RANK])
     st = lp_solve(c, a, rl, ru, cl, cu, x, y, z, ws)
     if st != OPTIMAL:
-        return st, False, np.nan, full_rank
+        return st, False, np.nan, rank
     for j in range(n_c):
         c_null[j] = x[j]
     d = max(0.0, x[n_c])
-    return OPTIMAL, full_rank and d > tols[POSITIVE], d, full_rank
+    return OPTIMAL, rank == n_q and d > tols[POSITIVE], d, rank
 
 
 @jit
@@ -416,7 +417,7 @@ def strong_force_single(w: FloatArray, g: FloatArray, force_scale: float, tols: 
 
 @jit
 def form_closure_single(w: FloatArray, tols: FloatArray, always_solve: bool, c_null: FloatArray
-                        ) -> tuple[int, bool, float, bool]:
+                        ) -> tuple[int, bool, float, int]:
     """:func:`form_closure_box` (measure only) with its own workspace."""
     n_q, n_c = w.shape
     support = np.empty(n_c, dtype=np.bool_)

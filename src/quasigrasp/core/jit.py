@@ -224,6 +224,7 @@ def _compile_now() -> None:
 
 
 _VARIANTS: dict[int, dict[int, Callable[..., Any]]] = {}
+_DEFAULT_TABLE: dict[int, dict[int, Callable[..., Any]]] = {}  # the HiGHS variants, for the fast lookup
 
 
 def _default_lp_solver() -> Callable[..., int]:
@@ -238,12 +239,18 @@ def interpreted(func: Any, lp_solver: Callable[..., int] | None = None) -> Calla
 
     ``lp_solver`` has the signature of :func:`quasigrasp.core.lp.lp_solve`.
     """
+    if lp_solver is None:
+        table = _DEFAULT_TABLE.get(0)
+        if table is not None:
+            return table[id(func.py_func)]
     solver = _default_lp_solver() if lp_solver is None else lp_solver
     with _LOCK:
         table = _VARIANTS.get(id(solver))
         if table is None:
             table = _build_variants(solver)
             _VARIANTS[id(solver)] = table
+            if lp_solver is None:
+                _DEFAULT_TABLE[0] = table
     return table[id(func.py_func)]  # a CoreFunction or, once active, numba's dispatcher
 
 

@@ -52,6 +52,7 @@ __all__ = [
     "crushing_lp",
     "descent_lp",
     "force_formulation",
+    "force_ranges",
     "interpreted",
     "largest_dual_support",
     "motion_batch",
@@ -411,6 +412,53 @@ def motion_one(w: FloatArray, g: FloatArray, b: FloatArray, r_factor: FloatArray
 
 
 @jit
+def force_ranges(w: FloatArray, g: FloatArray, b: FloatArray, value: float, tol_feas: float, lower: FloatArray,
+                 upper: FloatArray) -> int:
+    """Section IV-A: the range of each c_i over the optimal intensities
+    ``C* = {c >= 0 : W c = -g,  b^T c = value}`` (the row ``b^T c = value`` to
+    ``tol_feas * (1 + |value|)``), into ``lower`` and ``upper`` (inf when unbounded): 2 n_c LPs
+    that differ only in their costs, in one workspace. Returns 0, or the first bad status."""
+    n_q, n_c = w.shape
+    a = np.zeros((n_q + 1, n_c))
+    rl = np.empty(n_q + 1)
+    for k in range(n_q):
+        for j in range(n_c):
+            a[k, j] = w[k, j]
+        rl[k] = -g[k]
+    for j in range(n_c):
+        a[n_q, j] = b[j]
+    ru = rl.copy()
+    slack = tol_feas * (1.0 + abs(value))
+    rl[n_q] = value - slack
+    ru[n_q] = value + slack
+    ws = workspace(n_q + 1, n_c)
+    cost = np.zeros(n_c)
+    cl = np.zeros(n_c)
+    cu = np.full(n_c, np.inf)
+    x = np.empty(n_c)
+    y = np.empty(n_q + 1)
+    z = np.empty(n_c)
+    for i in range(n_c):
+        for sign in (1.0, -1.0):
+            cost[i] = sign
+            st = lp_solve(cost, a, rl, ru, cl, cu, x, y, z, ws)
+            if st == OPTIMAL:
+                if sign > 0:
+                    lower[i] = max(0.0, x[i])
+                else:
+                    upper[i] = max(0.0, x[i])
+            elif st == UNBOUNDED:
+                if sign > 0:
+                    lower[i] = 0.0
+                else:
+                    upper[i] = np.inf
+            else:
+                return st
+        cost[i] = 0.0
+    return OPTIMAL
+
+
+@jit
 def motion_single(w: FloatArray, g: FloatArray, b: FloatArray, r_factor: FloatArray, tols: FloatArray,
                   extras: bool, tie_break_lp: bool, x_out: FloatArray, x_lp: FloatArray, c_out: FloatArray,
                   maint: BoolArray, active: BoolArray, free: FloatArray, info: NDArray[np.int64],
@@ -464,5 +512,6 @@ def warm_up() -> None:
     out = (np.empty(3), np.empty(3), np.empty(3), np.empty(3, dtype=np.bool_), np.empty(3, dtype=np.bool_),
            np.empty((3, 3)), np.empty(INFO_SIZE, dtype=np.int64), np.empty(6))
     motion_single(w, g, b, r, np.full(7, 1e-9), True, False, *out)
+    force_ranges(w, g, b, 0.0, 1e-9, np.empty(3), np.empty(3))
     motion_batch(w[None], g[None], b[None], r[None], np.full(7, 1e-9), 1, np.empty(1, dtype=np.int8),
                  np.empty((1, 3)), np.empty((1, 3)), np.empty((1, 3)), np.empty((1, 3), dtype=np.bool_))

@@ -8,7 +8,7 @@ The optimal intensities of the force formulation form the polytope
 (dual feasible with the optimal objective z*). Given one optimal c* (positive on P, zero on
 Z), C* is a single point iff no u != 0 has ``W u = 0, b^T u = 0, u_Z >= 0``: a rank test,
 then (only if needed) one LP. When C* is not a point its extent is reported as the range
-of each c_i over C* (2 n_c small LPs).
+of each c_i over C* (2 n_c small LPs, :func:`quasigrasp.core.motion.force_ranges`).
 """
 
 from __future__ import annotations
@@ -18,6 +18,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ..core import motion as core
+from ..core.jit import interpreted, resolve_engine
 from ..grasp import Grasp, as_grasp, numerical_rank
 from ..lp import LinearProgram, LPStatus, solve
 from ..validation import GraspInputError, as_vector
@@ -53,20 +55,7 @@ class ForceAnalysis:
         }
 
 
-def _optimal_intensity_lp(w: FloatArray, g: FloatArray, b: FloatArray, z: float,
-                          cost: FloatArray) -> LinearProgram:
-    n_c = w.shape[1]
-    a = np.vstack([w, b[None, :]])
-    rhs = np.concatenate([-g, [z]])
-    slack = 1e-9 * (1.0 + abs(z))
-    lo = rhs.copy()
-    up = rhs.copy()
-    lo[-1] -= slack
-    up[-1] += slack
-    return LinearProgram(cost, a, lo, up, np.zeros(n_c), np.full(n_c, np.inf))
-
-
-def force_indeterminacy(grasp: Grasp, motion: MotionResult, engine: str = "highs",
+def force_indeterminacy(grasp: Grasp, motion: MotionResult, engine: str = "auto",
                         ranges: bool = True) -> ForceAnalysis:
     """Are the intensities of ``motion`` the only optimal ones? (Section IV-A, Cor. 5.3)
 
@@ -109,15 +98,12 @@ def force_indeterminacy(grasp: Grasp, motion: MotionResult, engine: str = "highs
     lower = np.zeros(n_c)
     upper = np.full(n_c, np.inf)
     if ranges:
-        for i in range(n_c):
-            e = np.zeros(n_c)
-            e[i] = 1.0
-            for sign, out in ((1.0, lower), (-1.0, upper)):
-                sol = solve(_optimal_intensity_lp(w, g, b, z, sign * e), engine)
-                if sol.status is LPStatus.OPTIMAL:
-                    out[i] = max(0.0, sign * sol.objective)
-                elif sol.status is LPStatus.UNBOUNDED:
-                    out[i] = np.inf if sign < 0 else 0.0
+        args = (w, g, b, z, tol.feasibility, lower, upper)
+        st = core.force_ranges(*args) if resolve_engine(engine) == "fast" else 4
+        if st not in (0,):
+            st = interpreted(core.force_ranges)(*args)
+        if st != 0:
+            raise RuntimeError(f"force-range LPs: status {st}")
     return ForceAnalysis(False, ng.force_scale * lower + 0.0, ng.force_scale * upper + 0.0, null_dim,
                          "statically indeterminate intensities (Section IV-A): "
                          "each c_i ranges over [lower_i, upper_i]; eq (40) with joint torques "
