@@ -22,14 +22,18 @@ array([[-1.,  1.],
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
-from .normalization import normalize_arrays
+from .core import linalg as core_linalg
+from .core.jit import interpreted
+from .normalization import drop_roundoff, normalize_arrays
 from .tolerances import DEFAULT_TOLERANCES, Tolerances
+from . import validation
 from .validation import GraspInputError, as_matrix, as_positive_number, as_vector
 
 __all__ = ["Grasp", "Gravity", "NormalizedGrasp", "as_grasp", "null_space", "numerical_rank"]
@@ -38,33 +42,23 @@ FloatArray = NDArray[np.float64]
 
 
 def numerical_rank(matrix: FloatArray, rtol: float = DEFAULT_TOLERANCES.rank) -> int:
-    """Rank by SVD, singular values below ``rtol * sigma_max`` counting as zero.
+    """Rank by SVD, singular values below ``rtol * sigma_max`` counting as zero
+    (:func:`quasigrasp.core.linalg.numerical_rank`).
 
     >>> numerical_rank(np.array([[1.0, 2.0], [2.0, 4.0]]))
     1
     """
-    if matrix.size == 0:
-        return 0
-    s = np.linalg.svd(matrix, compute_uv=False)
-    if s.size == 0 or s[0] == 0.0:
-        return 0
-    return int(np.sum(s > rtol * s[0]))
+    return int(interpreted(core_linalg.numerical_rank)(np.asarray(matrix, dtype=np.float64), rtol))
 
 
 def null_space(matrix: FloatArray, rtol: float = DEFAULT_TOLERANCES.rank) -> FloatArray:
-    """Orthonormal basis (as columns) of the null space of ``matrix``.
+    """Orthonormal basis (as columns) of the null space of ``matrix``
+    (:func:`quasigrasp.core.linalg.null_space_basis`).
 
     >>> null_space(np.array([[1.0, 1.0]])).shape
     (2, 1)
     """
-    rows, cols = matrix.shape
-    if cols == 0:
-        return np.zeros((0, 0))
-    if rows == 0:
-        return np.eye(cols)
-    _, s, vt = np.linalg.svd(matrix, full_matrices=True)
-    r = int(np.sum(s > rtol * s[0])) if s.size and s[0] > 0 else 0
-    return vt[r:].T.copy()
+    return interpreted(core_linalg.null_space_basis)(np.asarray(matrix, dtype=np.float64), rtol)
 
 
 def wrench_shift(d: FloatArray) -> FloatArray:
@@ -97,20 +91,27 @@ def _cross2(p: FloatArray, n: FloatArray) -> FloatArray:
     return p[..., 0] * n[..., 1] - p[..., 1] * n[..., 0]
 
 
-def unit_wrenches(points: FloatArray, normals: FloatArray, reference: FloatArray) -> FloatArray:
-    """The wrench matrix W_n: column i is ``(n_i, (p_i - r) x n_i)``; normals must be unit.
+def unit_wrenches(points: FloatArray, normals: FloatArray, reference: FloatArray | None) -> FloatArray:
+    """The wrench matrix W_n: column i is ``(n_i, (p_i - r) x n_i)``; normals must be unit
+    (``reference`` None: the origin). Without -0.0 entries; Fortran-ordered (contiguous columns).
 
     >>> unit_wrenches(np.array([[0.0, 1.0]]), np.array([[1.0, 0.0]]), np.zeros(2))
     array([[ 1.],
            [ 0.],
            [-1.]])
     """
-    rel = points - reference
-    if points.shape[1] == 2:
-        moments = _cross2(rel, normals)[None, :]
-    else:
-        moments = np.cross(rel, normals).T
-    return np.vstack([normals.T, moments]) + 0.0
+    rel = points if reference is None else points - reference  # p - 0.0 is p, bit for bit
+    dim = points.shape[1]
+    w = np.empty((3 if dim == 2 else 6, normals.shape[0]), order="F")  # as vstack of the transposes
+    w[:dim] = normals.T
+    if dim == 2:  # rel_0 n_1 - rel_1 n_0 (as _cross2)
+        t = rel * normals[:, ::-1]
+        np.subtract(t[:, 0], t[:, 1], out=w[2])
+    else:  # the products and differences of np.cross, in one go: a_1 b_2 - a_2 b_1, ...
+        a, b = rel[:, [1, 2, 0, 1]], normals[:, [1, 2, 0, 1]]
+        np.subtract(a[:, :3] * b[:, 1:], a[:, 1:] * b[:, :3], out=w[dim:].T)
+    w += 0.0  # -0.0 -> 0.0
+    return w
 
 
 @dataclass(frozen=True)
@@ -160,11 +161,16 @@ class Gravity:
 
     def wrench(self, reference: FloatArray) -> FloatArray:
         """g_ext: the weight and its moment about ``reference``."""
-        f = self.force
-        rel = self.center_of_mass - reference
-        if self.dimension == 2:
-            return np.array([f[0], f[1], rel[0] * f[1] - rel[1] * f[0]]) + 0.0
-        return np.concatenate([f, np.cross(rel, f)]) + 0.0
+        # Python floats: the same IEEE products and differences as numpy's (and np.cross's),
+        # a few times faster for 3 or 6 numbers; + 0.0 turns -0.0 into 0.0
+        f = self.force.tolist()
+        rel = (self.center_of_mass - reference).tolist()
+        if len(f) == 2:
+            (fx, fy), (rx, ry) = f, rel
+            return np.array([fx + 0.0, fy + 0.0, rx * fy - ry * fx + 0.0])
+        (fx, fy, fz), (rx, ry, rz) = f, rel
+        return np.array([fx + 0.0, fy + 0.0, fz + 0.0,
+                         ry * fz - rz * fy + 0.0, rz * fx - rx * fz + 0.0, rx * fy - ry * fx + 0.0])
 
     def mass_matrix(self, reference: FloatArray) -> FloatArray | None:
         """M with kinetic energy ``0.5 q_dot^T M q_dot`` for twists about ``reference``."""
@@ -215,8 +221,7 @@ class NormalizedGrasp:
 
     def twist_direction_to_physical(self, twist: FloatArray) -> FloatArray:
         """A twist direction (vector, or columns) mapped by ``S^T D``, without the velocity scale."""
-        out = self.twist_map @ twist
-        return np.where(np.abs(out) < 1e-14 * max(1.0, float(np.abs(out).max(initial=0.0))), 0.0, out) + 0.0
+        return drop_roundoff(self.twist_map @ twist)
 
     def intensity_to_physical(self, c: FloatArray) -> FloatArray:
         return self.force_scale * c
@@ -253,8 +258,9 @@ class Grasp:
             raise GraspInputError("wrench_matrix", f"expected 3 (planar) or 6 (spatial) rows, got {n_q}")
         if n_c == 0:
             raise GraspInputError("contacts", "at least one contact is required")
-        norms = np.linalg.norm(w[: (2 if n_q == 3 else 3)], axis=0)
-        if np.any(norms == 0.0):
+        force = w[: (2 if n_q == 3 else 3)]
+        norms = np.sqrt(np.add.reduce(force * force, axis=0))  # np.linalg.norm(force, axis=0), bit for bit
+        if np.count_nonzero(norms) != n_c:
             i = int(np.argmin(norms))
             raise GraspInputError(f"wrench_matrix column {i}", "has a zero force part (zero normal)")
         g = as_vector(self.external_wrench, "external_wrench", length=n_q)
@@ -294,14 +300,127 @@ class Grasp:
         hand_normal_velocity: Any = None,
         **kwargs: Any,
     ) -> Grasp:
+        # The fast path, for plain input (float arrays, or lists of plain Python numbers): one
+        # vectorised check of all the contact matrices at once (validation.plain_float_rows), and no
+        # second round of checks in __post_init__ of the arrays built here. It makes the very arrays
+        # of the checking path below, and raises nothing of its own: on anything unusual (NotPlain)
+        # it steps aside, having changed nothing, and the checking path decides and names the problem.
+
+        try:
+            fields = Grasp.__dataclass_fields__
+            if (cls is not Grasp
+                    or (external_wrench is None) == (gravity is None)
+                    or (hand_velocity is not None and hand_normal_velocity is not None)
+                    or tuple(fields) != ("wrench_matrix", "external_wrench", "hand_normal_velocity", "points",
+                                         "normals", "hand_velocity", "gravity", "reference_point", "hand",
+                                         "normal_jacobian", "joint_velocity", "tolerances")):
+                raise validation.NotPlain  # (a new field: the dataclass constructor knows it)
+            tolerances = fields["tolerances"].default
+            hand = normal_jacobian = joint_velocity = None
+            if kwargs:
+                if not kwargs.keys() <= {"hand", "normal_jacobian", "joint_velocity", "tolerances"}:
+                    raise validation.NotPlain
+                tolerances = kwargs.get("tolerances", tolerances)
+                hand, normal_jacobian = kwargs.get("hand"), kwargs.get("normal_jacobian")
+                joint_velocity = kwargs.get("joint_velocity")
+            if not isinstance(tolerances, Tolerances):
+                raise validation.NotPlain
+            # points, normals, hand velocities and reference point of magnitude <= 1e149 keep the
+            # moments (< 2e149 sqrt 2) and the normal velocities (< 1e149 sqrt 3) below MAX_MAGNITUDE:
+            # W_n and J_n theta_dot need no check of their own
+            a, floats = validation.plain_float_rows((points, normals) if hand_velocity is None
+                                                    else (points, normals, hand_velocity), dim, 1e149)
+            ref = None if reference_point is None else validation.plain_float_vector(reference_point, dim, 1e149)
+            n = a.shape[1]
+            hv = None if hand_velocity is None else a[2]
+            b = None
+            if dim == 2 and n <= (14 if floats else 10):
+                # A few planar contacts: Python floats cost less than numpy calls (up to about 10
+                # contacts from arrays, 14 from lists of floats, on a 2020s x86). The same IEEE
+                # operations, one at a time: |n| = sqrt(x*x + y*y) as np.linalg.norm (two terms sum
+                # alike in either order), n / |n|, (p - r) x n as unit_wrenches, n . v as einsum, and
+                # clean_roundoff; + 0.0 turns -0.0 into 0.0 in W_n as unit_wrenches does.
+                sqrt = math.sqrt
+                rows = floats or a.tolist()
+                rx, ry = (0.0, 0.0) if ref is None else ref.tolist()
+                nf: list[float] = []  # the unit normals, row after row
+                wt: list[float] = []  # W_n's columns, one after the other (W_n is Fortran-ordered)
+                if hv is None:
+                    for (px, py), (nx, ny) in zip(rows[0], rows[1], strict=True):
+                        length = sqrt(nx * nx + ny * ny)
+                        ux = nx / length  # (a zero length: ZeroDivisionError, the checking path)
+                        uy = ny / length
+                        nf += (ux, uy)
+                        wt += (ux + 0.0, uy + 0.0, (px - rx) * uy - (py - ry) * ux + 0.0)
+                else:
+                    bs: list[float] = []
+                    for (px, py), (nx, ny), (hx, hy) in zip(*rows, strict=True):
+                        length = sqrt(nx * nx + ny * ny)
+                        ux = nx / length
+                        uy = ny / length
+                        nf += (ux, uy)
+                        wt += (ux + 0.0, uy + 0.0, (px - rx) * uy - (py - ry) * ux + 0.0)
+                        bn = ux * hx + uy * hy
+                        bs.append(0.0 if abs(bn) <= 1e-12 * sqrt(hx * hx + hy * hy) else bn)
+                    b = np.array(bs)
+                nrm = np.array(nf).reshape(n, 2)
+                w = np.array(wt).reshape(n, 3).T
+            else:
+                v = a[1:]
+                sq = v * v
+                # |normal| and |hand velocity| as np.linalg.norm(., axis=1) sums the squares, bit for bit
+                if dim == 2:  # two terms sum alike in either order: x^2 + y^2 in both columns
+                    norms = np.sqrt(sq + sq[..., ::-1])
+                    lengths, speeds = norms[0], norms[1:, :, 0]
+                else:
+                    norms = np.sqrt(np.add.reduce(sq, 2))
+                    lengths, speeds = norms[0][:, None], norms[1:]
+                if np.count_nonzero(lengths) != lengths.size:  # a zero normal (or one whose square underflows)
+                    raise validation.NotPlain
+                nrm = a[1] / lengths
+                w = unit_wrenches(a[0], nrm, ref)
+                if hv is not None:
+                    if dim == 2:  # einsum's sum of two products
+                        prod = nrm * hv
+                        b = prod[:, 0] + prod[:, 1]
+                    else:  # einsum sums three as (p0 + p2) + p1 (SIMD): keep it
+                        b = np.einsum("ij,ij->i", nrm, hv)
+                    b[np.abs(b) <= 1e-12 * speeds[0]] = 0.0  # clean_roundoff(b, |hv|), bit for bit
+            if ref is None:
+                ref = np.zeros(dim)
+            if gravity is None:
+                g = validation.plain_float_vector(external_wrench, w.shape[0])
+            elif isinstance(gravity, Gravity) and gravity.dimension == dim:
+                g = validation.plain_float_vector(gravity.wrench(ref), w.shape[0])
+            else:
+                raise validation.NotPlain
+            if hand_normal_velocity is not None:
+                b = validation.plain_float_vector(hand_normal_velocity, n)
+            elif b is None:
+                b = np.zeros(n)
+        except (validation.NotPlain, ZeroDivisionError):
+            pass
+        else:
+            w.setflags(write=False)
+            g.setflags(write=False)
+            b.setflags(write=False)
+            grasp = object.__new__(Grasp)  # what Grasp(...) makes of these (__post_init__ has nothing to add)
+            object.__setattr__(grasp, "__dict__", {
+                "wrench_matrix": w, "external_wrench": g, "hand_normal_velocity": b, "points": a[0],
+                "normals": nrm, "hand_velocity": hv, "gravity": gravity, "reference_point": ref,
+                "hand": hand, "normal_jacobian": normal_jacobian, "joint_velocity": joint_velocity,
+                "tolerances": tolerances,
+            })
+            return grasp
+        # the checking path
         pts = as_matrix(points, "contacts.point", cols=dim)
         nrm = as_matrix(normals, "contacts.normal", rows=pts.shape[0], cols=dim)
         if pts.shape[0] == 0:
             raise GraspInputError("contacts", "at least one contact is required")
         lengths = np.linalg.norm(nrm, axis=1)
-        for i, length in enumerate(lengths):
-            if length == 0.0 or not np.isfinite(length):
-                raise GraspInputError(f"contacts[{i}].normal", "is zero")
+        bad = np.flatnonzero((lengths == 0.0) | ~np.isfinite(lengths))
+        if bad.size:
+            raise GraspInputError(f"contacts[{bad[0]}].normal", "is zero")
         nrm = nrm / lengths[:, None]
         ref = np.zeros(dim) if reference_point is None else as_vector(reference_point, "reference_point", dim)
         w = unit_wrenches(pts, nrm, ref)
@@ -406,22 +525,18 @@ class Grasp:
         return self.gravity.mass_matrix(ref)
 
     def normalized(self) -> NormalizedGrasp:
-        """The dimensionless problem of :mod:`quasigrasp.tolerances` (cached)."""
+        """The dimensionless problem of :mod:`quasigrasp.tolerances` (cached), by
+        :func:`quasigrasp.normalization.normalize_arrays` on the moments about the centre."""
         cached = self.__dict__.get("_normalized")
         if cached is not None:
             return cached
-        shift = np.eye(self.n_q)
-        center = None
-        if self.points is not None:
-            center = self.points.mean(axis=0)
-            ref = self.reference_point if self.reference_point is not None else np.zeros(self.dimension)
-            shift = wrench_shift(center - ref)
-        n = normalize_arrays(shift @ self.wrench_matrix, shift @ self.external_wrench, self.hand_normal_velocity,
-                             length_scale=self._length_scale())
+        w, g, b, length, shift = self.centered_arrays()
+        n = normalize_arrays(w, g, b, length_scale=length)
         row_scale = n.row_scale[0]
+        center = None if self.points is None else self._center()
         result = NormalizedGrasp(n.wrench_matrix[0], n.external_wrench[0], n.hand_normal_velocity[0],
                                  float(n.length_scale[0]), float(n.force_scale[0]), float(n.velocity_scale[0]),
-                                 row_scale, shift.T * row_scale[None, :], center)
+                                 row_scale, shift.T * row_scale, center)
         object.__setattr__(self, "_normalized", result)
         return result
 
@@ -431,13 +546,22 @@ class Grasp:
         (``predict_motion_batch(W, g, b, length_scale=[L])`` gives twists about the centre; map
         them back with ``S^T``). L is None in matrix form (the kernels then derive it from W).
         """
-        ng = self.normalized()
-        shift = np.eye(self.n_q)
-        if ng.center is not None:
-            ref = self.reference_point if self.reference_point is not None else np.zeros(self.dimension)
-            shift = wrench_shift(ng.center - ref)
-        length = None if ng.center is None else ng.length_scale
-        return shift @ self.wrench_matrix, shift @ self.external_wrench, self.hand_normal_velocity, length, shift
+        if self.points is None:
+            return self.wrench_matrix, self.external_wrench, self.hand_normal_velocity, None, np.eye(self.n_q)
+        center = self._center()
+        ref = self.reference_point
+        shift = wrench_shift(center if ref is None else center - ref)
+        return shift @ self.wrench_matrix, shift @ self.external_wrench, self.hand_normal_velocity, \
+            self._length_scale(), shift
+
+    def _center(self) -> FloatArray:
+        """The contacts' centroid, about which the normalised moments are taken (cached)."""
+        c = self.__dict__.get("_centroid")
+        if c is None:
+            assert self.points is not None
+            c = self.points.sum(axis=0) / self.points.shape[0]
+            object.__setattr__(self, "_centroid", c)
+        return c
 
     def _length_scale(self) -> float | None:
         """The characteristic length L of a grasp given by contact points (None in matrix
@@ -450,11 +574,11 @@ class Grasp:
         """
         if self.points is None:
             return None
-        center = self.points.mean(axis=0)
-        dists = [np.linalg.norm(self.points - center, axis=1).max()]
+        center = self._center()
+        rel = self.points - center
+        length = math.sqrt(float((rel * rel).sum(axis=1).max()))
         if self.gravity is not None:
-            dists.append(float(np.linalg.norm(self.gravity.center_of_mass - center)))
-        length = float(max(dists))
+            length = max(length, math.dist(self.gravity.center_of_mass.tolist(), center.tolist()))
         return length if length > 0.0 else 1.0
 
     def with_changes(self, **changes: Any) -> Grasp:

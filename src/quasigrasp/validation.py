@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
+from itertools import chain
 from pathlib import Path
 from typing import Any
 
@@ -54,33 +55,61 @@ def _contains_bool(value: Any, depth: int = 0) -> bool:
     return False
 
 
+#: the exact types of plain Python numbers (``type(True)`` is bool, not int: booleans are not here)
+_PLAIN_NUMBERS = frozenset((float, int))
+_FLOATS = frozenset((float,))
+_LISTS = frozenset((list,))
+#: below this a float converted from a Python int came from an int64 (what np.asarray makes of ints)
+_INT64_SAFE = 9223372036854774784.0  # the largest double below 2**63
+
+
 def _check_magnitude(arr: FloatArray, field: str) -> FloatArray:
     if arr.size and float(np.max(np.abs(arr))) > MAX_MAGNITUDE:
         raise GraspInputError(field, f"contains a number of magnitude above {MAX_MAGNITUDE:g}")
     return arr
 
 
-def _to_float_array(value: Any, field: str) -> FloatArray:
-    # fast path for the common case, a flat list of plain numbers (a point, a normal); it
-    # made batch parsing of 10,000 grasps 3x faster than the general checks below
-    if type(value) is list and value and all(type(v) is float or type(v) is int for v in value):
-        try:
-            finite = all(math.isfinite(v) for v in value)
-        except OverflowError:  # an integer beyond float range: the general path says so
-            finite = True
-        else:
-            if finite:
-                return _check_magnitude(np.array(value, dtype=np.float64), field)
-        if not finite:
+def _check_finite(arr: FloatArray, field: str) -> FloatArray:
+    """``arr`` (float64) when finite with no magnitude above MAX_MAGNITUDE; one reduction when it is."""
+    if arr.size and not np.abs(arr).max() <= MAX_MAGNITUDE:  # nan propagates through max: not <=
+        if not np.isfinite(arr).all():
             raise GraspInputError(field, "contains a non-finite number (nan or inf)")
-    if isinstance(value, str | bytes | Mapping):
-        raise GraspInputError(field, f"expected numbers, got {type(value).__name__}")
-    try:
-        has_bool = isinstance(value, bool) or _contains_bool(value)
-    except RecursionError:
-        raise GraspInputError(field, "is nested too deeply (or refers to itself)") from None
-    if has_bool:
-        raise GraspInputError(field, "expected numbers, got a boolean")
+        raise GraspInputError(field, f"contains a number of magnitude above {MAX_MAGNITUDE:g}")
+    return arr
+
+
+def _to_float_array(value: Any, field: str) -> FloatArray:
+    # fast path for float arrays: the checks below reduce to a copy and one finiteness check
+    if type(value) is np.ndarray and value.dtype.kind == "f":
+        return _check_finite(value.astype(np.float64), field)
+    plain_rows = False
+    if type(value) is list and value:
+        kinds = set(map(type, value))
+        # fast path for the common case, a flat list of plain numbers (a point, a normal); it
+        # made batch parsing of 10,000 grasps 3x faster than the general checks below
+        if kinds <= _PLAIN_NUMBERS:
+            try:
+                finite = all(map(math.isfinite, value))
+            except OverflowError:  # an integer beyond float range: the general path says so
+                finite = True
+            else:
+                if finite:
+                    return _check_magnitude(np.array(value, dtype=np.float64), field)
+            if not finite:
+                raise GraspInputError(field, "contains a non-finite number (nan or inf)")
+        else:
+            # a list of rows of plain numbers (a type scan at C speed, not _contains_bool's walk)
+            # holds no string, mapping or boolean
+            plain_rows = kinds == {list} and _PLAIN_NUMBERS.issuperset(map(type, chain.from_iterable(value)))
+    if not plain_rows:
+        if isinstance(value, str | bytes | Mapping):
+            raise GraspInputError(field, f"expected numbers, got {type(value).__name__}")
+        try:
+            has_bool = isinstance(value, bool) or _contains_bool(value)
+        except RecursionError:
+            raise GraspInputError(field, "is nested too deeply (or refers to itself)") from None
+        if has_bool:
+            raise GraspInputError(field, "expected numbers, got a boolean")
     try:
         arr = np.asarray(value)
     except (ValueError, TypeError, OverflowError) as exc:  # ragged lists, huge integers
@@ -95,9 +124,109 @@ def _to_float_array(value: Any, field: str) -> FloatArray:
         arr = arr.astype(np.float64)
     except OverflowError:
         raise GraspInputError(field, f"contains a number of magnitude above {MAX_MAGNITUDE:g}") from None
-    if not np.all(np.isfinite(arr)):
-        raise GraspInputError(field, "contains a non-finite number (nan or inf)")
-    return _check_magnitude(arr, field)
+    return _check_finite(arr, field)
+
+
+class NotPlain(Exception):
+    """Raised by :func:`plain_float_rows` and :func:`plain_float_vector` for input that is not
+    plain (or not fine): the caller's fast path steps aside for its checking path, which gives the
+    verdict and names the problem. Never escapes the library."""
+
+
+def plain_float_rows(
+    values: tuple[Any, ...], cols: int, bound: float = MAX_MAGNITUDE
+) -> tuple[FloatArray, tuple[list[list[float]], ...] | None]:
+    """``(stack, floats)``: the matrices ``values`` stacked into one new ``(len(values), n, cols)``
+    float64 array, and ``values`` themselves when they are lists of Python floats only (else
+    None; ``stack.tolist()`` gives them). :class:`NotPlain` unless each is *plain* and all are fine.
+
+    Plain: all C-ordered float ndarrays of shape ``(n, cols)``, or all lists of ``n`` lists of ``cols``
+    plain Python floats and ints; fine: ``n >= 1``, every entry finite with magnitude at most ``bound``
+    (<= MAX_MAGNITUDE). Then each slice equals what :func:`as_matrix` returns for that value; on
+    NotPlain, :func:`as_matrix` gives the verdict (and names the problem). One vectorised check
+    for all the matrices: the fast path of the constructors (``Grasp.planar``).
+
+    >>> stack, floats = plain_float_rows(([[0, 1]], [[2.5, 3]]), 2)
+    >>> stack.tolist(), floats
+    ([[[0.0, 1.0]], [[2.5, 3.0]]], None)
+    >>> plain_float_rows(([[0, 1]], [[True, 3]]), 2)
+    Traceback (most recent call last):
+    ...
+    quasigrasp.validation.NotPlain
+    """
+    floats = None
+    first = values[0]
+    kind = type(first)
+    try:
+        if kind is np.ndarray:
+            shape = first.shape
+            for v in values:
+                # (C order: as_matrix keeps an array's memory order, and so does the stack)
+                if type(v) is not kind or v.shape != shape or v.dtype.kind != "f" or not v.flags.c_contiguous:
+                    raise NotPlain
+            if len(shape) != 2 or not shape[0] or shape[1] != cols:
+                raise NotPlain
+            arr = np.array(values, dtype=np.float64)
+        elif kind is list:
+            n = len(first)
+            for v in values:
+                if type(v) is not kind or len(v) != n:
+                    raise NotPlain
+            rows = [*chain.from_iterable(values)]
+            # rows: lists only (a dict of float keys would pass the scan below), of cols numbers
+            if not n or not _LISTS.issuperset(map(type, rows)) or not {cols}.issuperset(map(len, rows)):
+                raise NotPlain
+            flat = [*chain.from_iterable(rows)]
+            if _FLOATS.issuperset(map(type, flat)):
+                floats = values
+            elif _PLAIN_NUMBERS.issuperset(map(type, flat)):
+                # as_matrix takes rows of ints through int64 (larger ones: uint64 or refused)
+                bound = min(bound, _INT64_SAFE)
+            else:
+                raise NotPlain
+            arr = np.array(flat, dtype=np.float64).reshape(len(values), n, cols)
+        else:
+            raise NotPlain
+    except (ValueError, TypeError, OverflowError):
+        raise NotPlain from None
+    # every entry finite, of magnitude <= bound (nan compares false); counting is cheaper than a
+    # max reduction on small arrays, and comparisons never warn
+    if np.count_nonzero(np.abs(arr) <= bound) != arr.size:
+        raise NotPlain
+    return arr, floats
+
+
+def plain_float_vector(value: Any, length: int, bound: float = MAX_MAGNITUDE) -> FloatArray:
+    """``value`` as a new float64 array of ``length`` entries; :class:`NotPlain` unless it is a
+    float ndarray of that shape or a list of that many plain Python floats and ints, all finite
+    with magnitude at most ``bound`` (<= MAX_MAGNITUDE). Then it equals what :func:`as_vector`
+    returns; on NotPlain, :func:`as_vector` gives the verdict.
+
+    >>> plain_float_vector([0, -9.81, 0], 3).tolist()
+    [0.0, -9.81, 0.0]
+    >>> plain_float_vector([0, float("nan"), 0], 3)
+    Traceback (most recent call last):
+    ...
+    quasigrasp.validation.NotPlain
+    """
+    if type(value) is np.ndarray:
+        if value.dtype.kind != "f" or value.shape != (length,):
+            raise NotPlain
+        arr = value.astype(np.float64)
+        if length > 8:
+            if np.count_nonzero(np.abs(arr) <= bound) != length:
+                raise NotPlain
+            return arr
+        items = arr.tolist()  # a few numbers: cheaper in Python
+    elif type(value) is list and len(value) == length and _PLAIN_NUMBERS.issuperset(map(type, value)):
+        items = value
+        arr = None
+    else:
+        raise NotPlain
+    for v in items:  # exact comparisons, also for ints; nan compares false
+        if not -bound <= v <= bound:
+            raise NotPlain
+    return np.array(items, dtype=np.float64) if arr is None else arr
 
 
 def as_vector(value: Any, field: str, length: int | None = None) -> FloatArray:
