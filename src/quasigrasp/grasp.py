@@ -29,11 +29,11 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from . import validation
 from .core import linalg as core_linalg
 from .core.jit import interpreted
 from .normalization import drop_roundoff, normalize_arrays
 from .tolerances import DEFAULT_TOLERANCES, Tolerances
-from . import validation
 from .validation import GraspInputError, as_matrix, as_positive_number, as_vector
 
 __all__ = ["Grasp", "Gravity", "NormalizedGrasp", "as_grasp", "null_space", "numerical_rank"]
