@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
-# The tests: set up (if needed), lint, then the test suite (unit tests and doctests).
+# The tests: set up (if needed), lint, then the test suite (unit tests and doctests) twice:
+# with numba (the compiled core) and with numba hidden (the same core interpreted on HiGHS,
+# what an install without numba runs).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh test
 .venv/bin/ruff check src tests benchmarks
 .venv/bin/python -m pytest -n 2 "$@"
+QUASIGRASP_DISABLE_NUMBA=1 .venv/bin/python -m pytest -n 2 "$@"

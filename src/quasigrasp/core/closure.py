@@ -44,6 +44,15 @@ BoolArray = NDArray[np.bool_]
 
 
 @jit
+def null_box_lp(w: FloatArray) -> tuple[FloatArray, ...]:
+    """The LPs over the nonnegative null vectors in the box, ``W c = 0,  0 <= c <= 1`` (the
+    paper's (22), (28)), their cost still zero: ``(W, 0 rows, lower, upper, cost, x, y, z)``."""
+    n_q, n_c = w.shape
+    return (np.ascontiguousarray(w), np.zeros(n_q), np.zeros(n_c), np.ones(n_c), np.zeros(n_c), np.empty(n_c),
+            np.empty(n_q), np.empty(n_c))
+
+
+@jit
 def squeezable_support(w: FloatArray, tol_pos: float, ws: tuple[Any, ...], support: BoolArray, max_rounds: int) -> int:
     """The contacts some c >= 0 with ``W c = 0`` makes positive (the largest support), into
     ``support``; the status (0 optimal, else trouble).
@@ -55,17 +64,10 @@ def squeezable_support(w: FloatArray, tol_pos: float, ws: tuple[Any, ...], suppo
     one or two rounds suffice, each far cheaper than the big LP. With ``max_rounds`` the
     support may be incomplete (a quick test: nothing found means no contact is squeezable).
     """
-    n_q, n_c = w.shape
+    n_c = w.shape[1]
     for j in range(n_c):
         support[j] = False
-    zero = np.zeros(n_q)
-    lo = np.zeros(n_c)
-    hi = np.ones(n_c)
-    cost = np.empty(n_c)
-    x = np.empty(n_c)
-    y = np.empty(n_q)
-    z = np.empty(n_c)
-    wc = np.ascontiguousarray(w)
+    wc, zero, lo, hi, cost, x, y, z = null_box_lp(w)
     for _ in range(min(max_rounds, n_c + 1)):
         remaining = 0
         for j in range(n_c):
@@ -388,14 +390,7 @@ def max_null_intensities(w: FloatArray, out: FloatArray) -> int:
     0 <= c <= 1`` into ``out``; the status (one workspace for the whole family)."""
     n_q, n_c = w.shape
     ws = workspace(n_q, n_c)
-    zero = np.zeros(n_q)
-    lo = np.zeros(n_c)
-    hi = np.ones(n_c)
-    cost = np.zeros(n_c)
-    x = np.empty(n_c)
-    y = np.empty(n_q)
-    z = np.empty(n_c)
-    wc = np.ascontiguousarray(w)
+    wc, zero, lo, hi, cost, x, y, z = null_box_lp(w)
     for i in range(n_c):
         cost[i] = -1.0
         st = lp_solve(cost, wc, zero, zero, lo, hi, x, y, z, ws)

@@ -121,7 +121,8 @@ def jit(func: Callable[..., Any] | None = None, *, parallel: bool = False) -> An
 
 
 def _source_hash() -> str:
-    """Hash of the source of every module that holds core functions, and of numba's version."""
+    """Hash of the source of every module that holds core functions, of numba's and Python's
+    versions and of where the package is installed."""
     _import_core()
     h = hashlib.sha256()
     for name in sorted({cf.py_func.__module__ for cf in _REGISTRY}):
@@ -139,6 +140,7 @@ def _source_hash() -> str:
     except ImportError:  # pragma: no cover
         pass
     h.update(sys.version.encode())
+    h.update(str(Path(__file__).resolve().parent).encode())  # numba's cache entries also depend on the path
     return h.hexdigest()[:16]
 
 

@@ -275,18 +275,19 @@ def largest_dual_support(w: FloatArray, g: FloatArray, b: FloatArray, value: flo
 
 @jit
 def certificate_lp(c: FloatArray, a: FloatArray, rl: FloatArray, ru: FloatArray, cl: FloatArray, cu: FloatArray,
-                   tiny: float, ws: tuple[Any, ...], out: FloatArray) -> bool:
-    """Solve a certificate LP into ``out``; True when it is optimal with ``-objective > tiny``."""
+                   tiny: float, ws: tuple[Any, ...], out: FloatArray) -> tuple[int, bool]:
+    """Solve a certificate LP into ``out``; ``(status, found)``, found when it is optimal with
+    ``-objective > tiny``."""
     m, n = a.shape
     y = np.empty(m)
     z = np.empty(n)
     st = lp_solve(c, a, rl, ru, cl, cu, out, y, z, ws)
     if st != OPTIMAL:
-        return False
+        return st, False
     obj = 0.0
     for j in range(n):
         obj += c[j] * out[j]
-    return -obj > tiny
+    return OPTIMAL, -obj > tiny
 
 
 @jit
@@ -321,28 +322,19 @@ def motion_one(w: FloatArray, g: FloatArray, b: FloatArray, r_factor: FloatArray
     if st == UNBOUNDED:
         if extras:
             cc, ca, crl, cru, ccl, ccu = crushing_lp(w, b)
-            info[INFO_CERTIFICATE] = certificate_lp(cc, ca, crl, cru, ccl, ccu, tols[ROUNDOFF], ws, cert[n_q:])
+            info[INFO_CERTIFICATE] = certificate_lp(cc, ca, crl, cru, ccl, ccu, tols[ROUNDOFF], ws, cert[n_q:])[1]
         return INFEASIBLE_MOTION
     if st == INFEASIBLE:
         cc, ca, crl, cru, ccl, ccu = crushing_lp(w, b)
-        crush = np.empty(n_c)
-        yy = np.empty(n_q)
-        zz = np.empty(n_c)
-        st2 = lp_solve(cc, ca, crl, cru, ccl, ccu, crush, yy, zz, ws)
+        st2, crushes = certificate_lp(cc, ca, crl, cru, ccl, ccu, tol_pos, ws, cert[n_q:])
         if st2 != OPTIMAL:
             return NUMERICAL_TROUBLE
-        value = 0.0
-        for i in range(n_c):
-            value += b[i] * crush[i]
-        if value > tol_pos:
-            if extras:
-                info[INFO_CERTIFICATE] = value > tols[ROUNDOFF]
-                for i in range(n_c):
-                    cert[n_q + i] = crush[i]
+        if crushes:
+            info[INFO_CERTIFICATE] = True
             return INFEASIBLE_MOTION
         if extras:
             dc, da, drl, dru, dcl, dcu = descent_lp(w, g)
-            info[INFO_CERTIFICATE] = certificate_lp(dc, da, drl, dru, dcl, dcu, tols[ROUNDOFF], ws, cert[:n_q])
+            info[INFO_CERTIFICATE] = certificate_lp(dc, da, drl, dru, dcl, dcu, tols[ROUNDOFF], ws, cert[:n_q])[1]
         return UNSTABLE
     if st != OPTIMAL:
         return NUMERICAL_TROUBLE
