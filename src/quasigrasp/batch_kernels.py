@@ -231,13 +231,13 @@ def predict_motion_batch(
     fallback = status == NUMERICAL_TROUBLE
     if fallback.any():
         run = interpreted(core_motion.motion_single)
-        active = np.empty(n_c, dtype=np.bool_)
-        free = np.empty((n_q, n_q))
+        k = 2 * n_q + n_c
+        fout = np.empty(3 * n_q + n_q * n_q + 2 * n_c)
+        bout = np.empty(2 * n_c, dtype=np.bool_)
         info = np.empty(core_motion.INFO_SIZE, dtype=np.int64)
-        cert = np.empty(n_q + n_c)
         for i in np.flatnonzero(fallback):
-            status[i] = run(wn[i], gn[i], bn[i], r_factor[i], tols, False, False, x[i], x_lp[i], c[i], maint[i],
-                            active, free, info, cert)
+            status[i] = run(wn[i], gn[i], bn[i], r_factor[i], tols, False, False, fout, bout, info)
+            x[i], x_lp[i], c[i], maint[i] = fout[:n_q], fout[n_q:2 * n_q], fout[2 * n_q:k], bout[:n_c]
     ok = status <= INDETERMINATE
     q_dot = np.full((nb, n_q), np.nan)
     q_lp = np.full((nb, n_q), np.nan)

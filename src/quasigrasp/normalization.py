@@ -45,6 +45,10 @@ def drop_roundoff(twists: FloatArray, axis: int | None = None, rtol: float = 1e-
     >>> drop_roundoff(np.array([1.0, 3e-17])).tolist()
     [1.0, 0.0]
     """
+    if twists.ndim == 1 and twists.size <= 6:  # one twist: Python floats beat five numpy calls
+        vals = twists.tolist()
+        cut = rtol * max(1.0, max(abs(v) for v in vals)) if vals else 0.0
+        return np.array([0.0 if abs(v) < cut else v + 0.0 for v in vals])
     mags = np.abs(twists)
     if mags.size == 0:
         return twists + 0.0

@@ -452,14 +452,16 @@ def force_ranges(w: FloatArray, g: FloatArray, b: FloatArray, value: float, tol_
 
 @jit
 def motion_single(w: FloatArray, g: FloatArray, b: FloatArray, r_factor: FloatArray, tols: FloatArray,
-                  extras: bool, tie_break_lp: bool, x_out: FloatArray, x_lp: FloatArray, c_out: FloatArray,
-                  maint: BoolArray, active: BoolArray, free: FloatArray, info: NDArray[np.int64],
-                  cert: FloatArray) -> int:
-    """:func:`motion_one` with its own workspace (one grasp)."""
+                  extras: bool, tie_break_lp: bool, fout: FloatArray, bout: BoolArray, info: NDArray[np.int64]) -> int:
+    """:func:`motion_one` with its own workspace (one grasp), its outputs packed to keep the call
+    cheap: ``fout`` = x_out (n_q), x_lp (n_q), c (n_c), free (n_q * n_q, row-major), cert
+    (n_q + n_c); ``bout`` = maintained (n_c), active (n_c)."""
     n_q, n_c = w.shape
     ws = workspace(n_q + 1 + n_c, 2 * n_c + 1 + n_q)
-    return motion_one(w, g, b, r_factor, tols, extras, tie_break_lp, ws, x_out, x_lp, c_out, maint, active, free,
-                      info, cert)
+    k = 2 * n_q + n_c
+    free = fout[k: k + n_q * n_q].reshape((n_q, n_q))
+    return motion_one(w, g, b, r_factor, tols, extras, tie_break_lp, ws, fout[:n_q], fout[n_q: 2 * n_q],
+                      fout[2 * n_q: k], bout[:n_c], bout[n_c:], free, info, fout[k + n_q * n_q:])
 
 
 @jit(parallel=True)
@@ -501,9 +503,8 @@ def warm_up() -> None:
     g = np.array([-0.5, -1.0, -0.5])
     b = np.zeros(3)
     r = np.eye(3)
-    out = (np.empty(3), np.empty(3), np.empty(3), np.empty(3, dtype=np.bool_), np.empty(3, dtype=np.bool_),
-           np.empty((3, 3)), np.empty(INFO_SIZE, dtype=np.int64), np.empty(6))
-    motion_single(w, g, b, r, np.full(7, 1e-9), True, False, *out)
+    motion_single(w, g, b, r, np.full(7, 1e-9), True, False, np.empty(3 * 3 + 3 * 3 + 3), np.empty(6, dtype=np.bool_),
+                  np.empty(INFO_SIZE, dtype=np.int64))
     force_ranges(w, g, b, 0.0, 1e-9, np.empty(3), np.empty(3))
     motion_batch(w[None], g[None], b[None], r[None], np.full(7, 1e-9), 1, np.empty(1, dtype=np.int8),
                  np.empty((1, 3)), np.empty((1, 3)), np.empty((1, 3)), np.empty((1, 3), dtype=np.bool_))

@@ -147,14 +147,17 @@ def run_core_motion(w: FloatArray, g: FloatArray, b: FloatArray, r_factor: Float
     """:func:`quasigrasp.core.motion.motion_single` on ``engine`` ("fast" or "highs"), HiGHS taking
     over after numerical trouble of the compiled engine; ``(status, outputs)``."""
     n_q, n_c = w.shape
-    out = (np.zeros(n_q), np.zeros(n_q), np.zeros(n_c), np.zeros(n_c, dtype=np.bool_),
-           np.zeros(n_c, dtype=np.bool_), np.zeros((n_q, n_q)), np.zeros(core.INFO_SIZE, dtype=np.int64),
-           np.zeros(n_q + n_c))
+    fout = np.zeros(3 * n_q + n_q * n_q + 2 * n_c)
+    bout = np.zeros(2 * n_c, dtype=np.bool_)
+    info = np.zeros(core.INFO_SIZE, dtype=np.int64)
     status = core.NUMERICAL_TROUBLE
     if engine == "fast":
-        status = core.motion_single(w, g, b, r_factor, tols, extras, tie_break_lp, *out)
+        status = core.motion_single(w, g, b, r_factor, tols, extras, tie_break_lp, fout, bout, info)
     if status == core.NUMERICAL_TROUBLE:
-        status = interpreted(core.motion_single)(w, g, b, r_factor, tols, extras, tie_break_lp, *out)
+        status = interpreted(core.motion_single)(w, g, b, r_factor, tols, extras, tie_break_lp, fout, bout, info)
+    k = 2 * n_q + n_c
+    out = (fout[:n_q], fout[n_q:2 * n_q], fout[2 * n_q:k], bout[:n_c], bout[n_c:],
+           fout[k:k + n_q * n_q].reshape(n_q, n_q), info, fout[k + n_q * n_q:])
     return int(status), out
 
 
@@ -228,17 +231,18 @@ def predict_motion(grasp: Grasp, engine: str = "auto", tie_break: str = "auto") 
     if k_free:
         free_phys = ng.twist_direction_to_physical(free[:, :k_free])
         free_phys = free_phys / np.linalg.norm(free_phys, axis=0)
+    kept = maint.tolist()
     return MotionResult(
         MotionStatus.FIRST_ORDER_STABLE if unique else MotionStatus.INDETERMINATE,
         q_dot,
         forces,
-        tuple("maintained" if t else "breaking" for t in maint.tolist()),
+        tuple(["maintained" if t else "breaking" for t in kept]),
         tie_break=used,
         power=power,
         hand_power=hand_power,
         power_residual=float(core.power_residual(grasp.external_wrench, q_dot, grasp.hand_normal_velocity, forces)),
-        active_contacts=tuple(np.flatnonzero(active).tolist()),
-        tight_contacts=tuple(np.flatnonzero(maint).tolist()),
+        active_contacts=tuple([i for i, a in enumerate(active.tolist()) if a]),
+        tight_contacts=tuple([i for i, t in enumerate(kept) if t]),
         free_directions=free_phys,
         free_dimension=k_free,
         corollary_5_2=bool(info[core.INFO_COROLLARY_5_2]),
