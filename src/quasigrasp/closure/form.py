@@ -21,7 +21,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..core import closure as core
-from ..core.jit import interpreted, resolve_engine
+from ..core.jit import interpreted, resolve_engine, run_core
 from ..grasp import Grasp, as_grasp
 from ..lp import LinearProgram
 from ..tolerances import DEFAULT_TOLERANCES, Tolerances
@@ -93,13 +93,13 @@ class FormClosureResult:
 
 def form_closure_lp(w: FloatArray, normalization: Normalization | None = None) -> LinearProgram:
     """The LP (25)–(28) as printed, in the engine's form; variables ``(c_1..c_nc, d)``
-    (:func:`quasigrasp.core.closure.form_closure_rows_lp`; the box as the rows ``+-c >= -1``)."""
+    (:func:`quasigrasp.core.closure.measure_lp`; the box as the rows ``+-c >= -1``)."""
     n_c = w.shape[1]
     if normalization is None:
         a, h = np.vstack([np.eye(n_c), -np.eye(n_c)]), -np.ones(2 * n_c)
     else:
         a, h = normalization.A, normalization.h
-    return LinearProgram(*interpreted(core.form_closure_rows_lp)(w, a, h))
+    return LinearProgram(*interpreted(core.measure_lp)(w, np.ones(n_c, dtype=np.bool_), a, h, False, False))
 
 
 def unprevented_twist(w: FloatArray, engine: str = "auto", rtol: float = 1e-9) -> FloatArray | None:
@@ -119,10 +119,7 @@ def unprevented_twist(w: FloatArray, engine: str = "auto", rtol: float = 1e-9) -
 
 def _unprevented_twist(w: FloatArray, tols: FloatArray, engine: str) -> FloatArray | None:
     out = np.zeros(w.shape[0])
-    run = core.unprevented_twist if engine == "fast" else interpreted(core.unprevented_twist)
-    st, found = run(w, tols, out)
-    if st != 0:  # numerical trouble of the compiled simplex: the same core on HiGHS
-        st, found = interpreted(core.unprevented_twist)(w, tols, out)
+    st, found = run_core(core.unprevented_twist, engine, w, tols, out)
     if st != 0:
         raise RuntimeError(f"certificate LP: status {st}")
     return out + 0.0 if found else None
@@ -156,16 +153,10 @@ def form_closure(
     tols = tol.as_array()
     c_null = np.zeros(n_c)
     if normalization is None:
-        run = core.form_closure_single if engine == "fast" else interpreted(core.form_closure_single)
-        st, closed, d, rank = run(w, tols, True, c_null)
-        if st != 0:  # numerical trouble of the compiled simplex: the same core on HiGHS
-            st, closed, d, rank = interpreted(core.form_closure_single)(w, tols, True, c_null)
+        st, closed, d, rank = run_core(core.form_closure_single, engine, w, tols, True, c_null)
     else:
-        run = core.form_closure_rows if engine == "fast" else interpreted(core.form_closure_rows)
-        st, closed, d, rank = run(w, normalization.A, normalization.h, tols, c_null)
-        if st not in (0, 2):
-            st, closed, d, rank = interpreted(core.form_closure_rows)(w, normalization.A, normalization.h, tols,
-                                                                     c_null)
+        st, closed, d, rank = run_core(core.form_closure_rows, engine, w, normalization.A, normalization.h, tols,
+                                       c_null)
         if st == 2:
             raise GraspInputError("normalization", "(A, h) does not bound the LP (28)")
     if st != 0:

@@ -27,7 +27,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..core import closure as core
-from ..core.jit import interpreted, resolve_engine
+from ..core.jit import resolve_engine, run_core
 from ..grasp import Grasp, as_grasp
 from ..lp import LinearProgram, LPStatus, solve
 from ..validation import GraspInputError
@@ -53,10 +53,7 @@ def squeezable_contacts(w: FloatArray, engine: str = "auto", tol: float = 1e-9) 
     """
     w = np.ascontiguousarray(w, dtype=np.float64)
     support = np.zeros(w.shape[1], dtype=np.bool_)
-    run = core.squeezable_single if resolve_engine(engine) == "fast" else interpreted(core.squeezable_single)
-    st = run(w, tol, support)
-    if st != 0:  # numerical trouble of the compiled simplex: the same core on HiGHS
-        st = interpreted(core.squeezable_single)(w, tol, support)
+    st = run_core(core.squeezable_single, resolve_engine(engine), w, tol, support)
     if st != 0:
         raise RuntimeError(f"squeezable-contacts LP: status {st}")
     return support
@@ -72,21 +69,10 @@ def max_null_intensities(w: FloatArray, engine: str = "auto") -> FloatArray:
     """
     w = np.ascontiguousarray(w, dtype=np.float64)
     out = np.zeros(w.shape[1])
-    st = _run(core.max_null_intensities, engine, w, out)
+    st = run_core(core.max_null_intensities, resolve_engine(engine), w, out)
     if st != 0:
         raise RuntimeError(f"max-null-intensity LPs: status {st}")
     return out + 0.0
-
-
-def _run(func: object, engine: str, *args: object) -> int:
-    """``func`` of the core on ``engine``; the first result is a status, and numerical trouble of
-    the compiled simplex re-runs it on HiGHS."""
-    if resolve_engine(engine) == "fast":
-        result = func(*args)  # type: ignore[operator]
-        st = result if isinstance(result, int) else result[0]
-        if st in (0, 1, 2):
-            return result  # type: ignore[return-value]
-    return interpreted(func)(*args)
 
 
 def _box_or_rows(
@@ -134,7 +120,7 @@ def two_stage_measure(
         args = (w, np.asarray(support, dtype=np.bool_), np.zeros((0, n_c)), np.zeros(0), True, c)
     else:
         args = (w, np.asarray(support, dtype=np.bool_), normalization.A, normalization.h, False, c)
-    st, d = _run(core.two_stage_measure, engine, *args)  # type: ignore[misc]
+    st, d = run_core(core.two_stage_measure, resolve_engine(engine), *args)
     if st == 2:
         raise GraspInputError("normalization", "(A, h) does not bound the LP (28)")
     if st != 0:
@@ -215,9 +201,7 @@ def strong_force_closure(
     c_null_box = np.zeros(n_c)
     flags = np.zeros(4, dtype=np.bool_)
     args = (w, ng.external_wrench, ng.force_scale, tol.as_array(), c_row_n, squeeze, c_null_box, flags)
-    st, objective = (core.strong_force_single if engine == "fast" else interpreted(core.strong_force_single))(*args)
-    if st != 0:  # numerical trouble of the compiled simplex: the same core on HiGHS
-        st, objective = interpreted(core.strong_force_single)(*args)
+    st, objective = run_core(core.strong_force_single, engine, *args)
     if st != 0:
         raise RuntimeError(f"strong-force-closure LPs: status {st}")
     objective = float(objective)

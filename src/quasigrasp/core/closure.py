@@ -27,9 +27,9 @@ __all__ = [
     "form_closure_batch",
     "form_closure_box",
     "form_closure_rows",
-    "form_closure_rows_lp",
     "form_closure_single",
     "interpreted",
+    "measure_lp",
     "squeezable_single",
     "squeezable_support",
     "strong_force_batch",
@@ -159,42 +159,60 @@ def form_closure_box(w: FloatArray, tols: FloatArray, ws: tuple[Any, ...], suppo
 
 
 @jit
-def form_closure_rows_lp(w: FloatArray, a_norm: FloatArray, h_norm: FloatArray) -> tuple[FloatArray, ...]:
-    """The LP (25)–(28) as printed, with the normalisation (28) as rows ``A c >= h``; variables
-    ``(c, d)``: ``max d  s.t.  W c = 0,  c - d 1 >= 0,  A c >= h,  d >= 0``."""
+def measure_lp(w: FloatArray, on: BoolArray, a_norm: FloatArray, h_norm: FloatArray, box: bool, nonnegative: bool
+               ) -> tuple[FloatArray, ...]:
+    """The measure LPs of Section III, variables ``(c, d)``: ``max d  s.t.  W c = 0 (22),
+    c_i - d >= 0 for i in on (26),  d >= 0 (27)``, the normalisation (28) as the box
+    ``c <= 1`` or the rows ``A c >= h``, and ``c >= 0`` when ``nonnegative``.
+
+    Form closure as printed is ``on`` = every contact, rows, c free
+    (:func:`form_closure_rows`); the two-stage measure of strong force closure is ``on`` = the
+    squeezable contacts, ``c >= 0`` (:func:`two_stage_measure`).
+    """
     n_q, n_c = w.shape
-    k = a_norm.shape[0]
-    rows = n_q + n_c + k
+    k = 0
+    for j in range(n_c):
+        if on[j]:
+            k += 1
+    kr = 0 if box else a_norm.shape[0]
+    rows = n_q + k + kr
     a = np.zeros((rows, n_c + 1))
     rl = np.zeros(rows)
     ru = np.zeros(rows)
     for i in range(n_q):
         for j in range(n_c):
             a[i, j] = w[i, j]
+    r = n_q
     for j in range(n_c):
-        a[n_q + j, j] = 1.0
-        a[n_q + j, n_c] = -1.0
-        ru[n_q + j] = np.inf
-    for i in range(k):
+        if on[j]:
+            a[r, j] = 1.0
+            a[r, n_c] = -1.0
+            ru[r] = np.inf
+            r += 1
+    for i in range(kr):
         for j in range(n_c):
-            a[n_q + n_c + i, j] = a_norm[i, j]
-        rl[n_q + n_c + i] = h_norm[i]
-        ru[n_q + n_c + i] = np.inf
+            a[r + i, j] = a_norm[i, j]
+        rl[r + i] = h_norm[i]
+        ru[r + i] = np.inf
     cost = np.zeros(n_c + 1)
     cost[n_c] = -1.0
-    cl = np.full(n_c + 1, -np.inf)
+    cl = np.full(n_c + 1, 0.0 if nonnegative else -np.inf)
     cl[n_c] = 0.0
-    return cost, a, rl, ru, cl, np.full(n_c + 1, np.inf)
+    cu = np.full(n_c + 1, np.inf)
+    if box:
+        for j in range(n_c):
+            cu[j] = 1.0
+    return cost, a, rl, ru, cl, cu
 
 
 @jit
 def form_closure_rows(w: FloatArray, a_norm: FloatArray, h_norm: FloatArray, tols: FloatArray,
                       c_null: FloatArray) -> tuple[int, bool, float, int]:
     """:func:`form_closure_box` with the normalisation (28) ``A c >= h`` of the user (the LP as
-    printed, :func:`form_closure_rows_lp`); ``(status, closed, d, rank)``, status
+    printed, :func:`measure_lp`); ``(status, closed, d, rank)``, status
     ``UNBOUNDED`` when (A, h) does not bound the LP."""
     n_q, n_c = w.shape
-    c, a, rl, ru, cl, cu = form_closure_rows_lp(w, a_norm, h_norm)
+    c, a, rl, ru, cl, cu = measure_lp(w, np.ones(n_c, dtype=np.bool_), a_norm, h_norm, False, False)
     m, n = a.shape
     ws = workspace(m, n)
     x = np.empty(n)
@@ -336,47 +354,18 @@ def two_stage_measure(w: FloatArray, support: BoolArray, a_norm: FloatArray, h_n
                       c_out: FloatArray) -> tuple[int, float]:
     """Stage 2 of the quantitative strong-force-closure test: ``max d  s.t.  W c = 0,
     c_i >= d (i in support),  c >= 0`` and the normalisation (28): the box ``c <= 1`` or the
-    rows ``A c >= h``; ``(status, d)`` with the optimal c in ``c_out``."""
-    n_q, n_c = w.shape
+    rows ``A c >= h`` (:func:`measure_lp`); ``(status, d)`` with the optimal c in ``c_out``."""
+    n_c = w.shape[1]
     for j in range(n_c):
         c_out[j] = 0.0
-    k = 0
-    for j in range(n_c):
-        if support[j]:
-            k += 1
-    if k == 0:
+    if not support.any():
         return OPTIMAL, 0.0
-    kr = 0 if box else a_norm.shape[0]
-    rows = n_q + k + kr
-    a = np.zeros((rows, n_c + 1))
-    rl = np.zeros(rows)
-    ru = np.zeros(rows)
-    for i in range(n_q):
-        for j in range(n_c):
-            a[i, j] = w[i, j]
-    r = n_q
-    for j in range(n_c):
-        if support[j]:
-            a[r, j] = 1.0
-            a[r, n_c] = -1.0
-            ru[r] = np.inf
-            r += 1
-    for i in range(kr):
-        for j in range(n_c):
-            a[r + i, j] = a_norm[i, j]
-        rl[r + i] = h_norm[i]
-        ru[r + i] = np.inf
-    cost = np.zeros(n_c + 1)
-    cost[n_c] = -1.0
-    cl = np.zeros(n_c + 1)
-    cu = np.full(n_c + 1, np.inf)
-    if box:
-        for j in range(n_c):
-            cu[j] = 1.0
-    x = np.empty(n_c + 1)
+    cost, a, rl, ru, cl, cu = measure_lp(w, support, a_norm, h_norm, box, True)
+    rows, nv = a.shape
+    x = np.empty(nv)
     y = np.empty(rows)
-    z = np.empty(n_c + 1)
-    st = lp_solve(cost, a, rl, ru, cl, cu, x, y, z, workspace(rows, n_c + 1))
+    z = np.empty(nv)
+    st = lp_solve(cost, a, rl, ru, cl, cu, x, y, z, workspace(rows, nv))
     if st != OPTIMAL:
         return st, np.nan
     for j in range(n_c):

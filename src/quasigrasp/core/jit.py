@@ -50,6 +50,7 @@ __all__ = [
     "jit",
     "prange",
     "resolve_engine",
+    "run_core",
 ]
 
 _DISABLED = os.environ.get("QUASIGRASP_DISABLE_NUMBA", "").strip() not in ("", "0")
@@ -309,3 +310,21 @@ def resolve_engine(engine: object) -> str:
         warnings.warn("engine='fast' needs numba (pip install numba); running on HiGHS instead", stacklevel=3)
         _warned_slow = True
     return "highs"
+
+
+#: status codes that mean numerical trouble of the compiled simplex (iteration limit, singular
+#: basis; 9 is the motion core's): the call is then repeated interpreted, on HiGHS
+TROUBLE = (3, 4, 9)
+
+
+def run_core(func: Any, engine: str, *args: Any) -> Any:
+    """``func(*args)`` of the core on ``engine`` (as :func:`resolve_engine` gives it: "fast" or
+    "highs"); its result is a status code or a tuple that starts with one. After numerical
+    trouble of the compiled engine the same call runs interpreted, on HiGHS (the outputs it
+    writes are overwritten)."""
+    if engine == "fast":
+        result = func(*args)
+        status = result[0] if isinstance(result, tuple) else result
+        if status not in TROUBLE:
+            return result
+    return interpreted(func)(*args)

@@ -215,16 +215,8 @@ def uniqueness_cone_is_trivial(a_p: FloatArray, a_z: FloatArray, tol_opt: float,
         lo[n + i] = 0.0
         hi[n + i] = 1.0
     zr = np.zeros(rows)
-    xc = np.empty(nv)
-    yc = np.empty(rows)
-    zc = np.empty(nv)
-    st = lp_solve(cc, ac, zr, zr, lo, hi, xc, yc, zc, ws)
-    if st != OPTIMAL:
-        return st, False
-    total = 0.0
-    for i in range(n_z):
-        total += xc[n + i]
-    return OPTIMAL, total <= tol_opt
+    st, nontrivial = certificate_lp(cc, ac, zr, zr.copy(), lo, hi, tol_opt, ws, np.empty(nv))  # -objective = 1^T s
+    return st, st == OPTIMAL and not nontrivial
 
 
 @jit

@@ -19,7 +19,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..core import motion as core
-from ..core.jit import interpreted, resolve_engine
+from ..core.jit import resolve_engine, run_core
 from ..grasp import Grasp, as_grasp, numerical_rank
 from ..lp import LinearProgram, LPStatus, solve
 from ..validation import GraspInputError, as_vector
@@ -99,9 +99,7 @@ def force_indeterminacy(grasp: Grasp, motion: MotionResult, engine: str = "auto"
     upper = np.full(n_c, np.inf)
     if ranges:
         args = (w, g, b, z, tol.feasibility, lower, upper)
-        st = core.force_ranges(*args) if resolve_engine(engine) == "fast" else 4
-        if st not in (0,):
-            st = interpreted(core.force_ranges)(*args)
+        st = run_core(core.force_ranges, resolve_engine(engine), *args)
         if st != 0:
             raise RuntimeError(f"force-range LPs: status {st}")
     return ForceAnalysis(False, ng.force_scale * lower + 0.0, ng.force_scale * upper + 0.0, null_dim,

@@ -28,7 +28,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..core import motion as core
-from ..core.jit import interpreted, resolve_engine
+from ..core.jit import interpreted, resolve_engine, run_core
 from ..grasp import Grasp, NormalizedGrasp, as_grasp
 from ..lp import LinearProgram
 from ..validation import GraspInputError
@@ -150,11 +150,7 @@ def run_core_motion(w: FloatArray, g: FloatArray, b: FloatArray, r_factor: Float
     fout = np.zeros(3 * n_q + n_q * n_q + 2 * n_c)
     bout = np.zeros(2 * n_c, dtype=np.bool_)
     info = np.zeros(core.INFO_SIZE, dtype=np.int64)
-    status = core.NUMERICAL_TROUBLE
-    if engine == "fast":
-        status = core.motion_single(w, g, b, r_factor, tols, extras, tie_break_lp, fout, bout, info)
-    if status == core.NUMERICAL_TROUBLE:
-        status = interpreted(core.motion_single)(w, g, b, r_factor, tols, extras, tie_break_lp, fout, bout, info)
+    status = run_core(core.motion_single, engine, w, g, b, r_factor, tols, extras, tie_break_lp, fout, bout, info)
     k = 2 * n_q + n_c
     out = (fout[:n_q], fout[n_q:2 * n_q], fout[2 * n_q:k], bout[:n_c], bout[n_c:],
            fout[k:k + n_q * n_q].reshape(n_q, n_q), info, fout[k + n_q * n_q:])
