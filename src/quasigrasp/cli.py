@@ -64,6 +64,10 @@ def cli() -> None:
     (J. C. Trinkle, IEEE T-RA 1992, and beyond)."""
 
 
+#: the modules of the optional extras (pyproject.toml) and the extra that brings each
+OPTIONAL_EXTRAS = {"matplotlib": "plot", "PIL": "plot", "trimesh": "geometry"}
+
+
 def _one_line(message: str) -> str:
     return " ".join(str(message).split())
 
@@ -91,6 +95,17 @@ def main(argv: Sequence[str] | None = None) -> int:
     except click.ClickException as exc:
         click.echo(f"quasigrasp: error: {_one_line(exc.format_message())}", err=True)
         return exc.exit_code if exc.exit_code else 1
+    except ModuleNotFoundError as exc:
+        top = (exc.name or "").split(".")[0]
+        if top not in OPTIONAL_EXTRAS:
+            if os.environ.get("QUASIGRASP_DEBUG"):
+                raise
+            click.echo(f"quasigrasp: internal error: {exc.__class__.__name__}: {_one_line(str(exc))} "
+                       "(set QUASIGRASP_DEBUG=1 for the traceback)", err=True)
+            return 1
+        click.echo(f"quasigrasp: error: this needs {top}, an optional extra: "
+                   f"pip install 'quasigrasp[{OPTIONAL_EXTRAS[top]}]'", err=True)
+        return 1
     except BrokenPipeError:
         return 0
     except KeyboardInterrupt:
