@@ -21,7 +21,7 @@ from numpy.typing import NDArray
 from ..tolerances import EQUILIBRIUM, FEASIBILITY, PINV_CUTOFF, POSITIVE, RANK
 from .jit import interpreted, jit, prange
 from .linalg import lstsq_min_norm, null_space_basis, numerical_rank
-from .lp import INFEASIBLE, OPTIMAL, UNBOUNDED, lp_solve, workspace
+from .lp import INFEASIBLE, OPTIMAL, UNBOUNDED, lp_solve, lp_solve_new, workspace
 
 __all__ = [
     "form_closure_batch",
@@ -212,14 +212,8 @@ def form_closure_rows(w: FloatArray, a_norm: FloatArray, h_norm: FloatArray, tol
     printed, :func:`measure_lp`); ``(status, closed, d, rank)``, status
     ``UNBOUNDED`` when (A, h) does not bound the LP."""
     n_q, n_c = w.shape
-    c, a, rl, ru, cl, cu = measure_lp(w, np.ones(n_c, dtype=np.bool_), a_norm, h_norm, False, False)
-    m, n = a.shape
-    ws = workspace(m, n)
-    x = np.empty(n)
-    y = np.empty(m)
-    z = np.empty(n)
     rank = numerical_rank(w, tols[RANK])
-    st = lp_solve(c, a, rl, ru, cl, cu, x, y, z, ws)
+    st, x = lp_solve_new(*measure_lp(w, np.ones(n_c, dtype=np.bool_), a_norm, h_norm, False, False))
     if st != OPTIMAL:
         return st, False, np.nan, rank
     for j in range(n_c):
@@ -263,12 +257,7 @@ def unprevented_twist(w: FloatArray, tols: FloatArray, out: FloatArray) -> tuple
         for k in range(n_q):
             out[k] = left[k, 0] / np.sqrt(norm)
         return OPTIMAL, True
-    c, a, rl, ru, cl, cu = unprevented_twist_lp(w)
-    m, n = a.shape
-    x = np.empty(n)
-    y = np.empty(m)
-    z = np.empty(n)
-    st = lp_solve(c, a, rl, ru, cl, cu, x, y, z, workspace(m, n))
+    st, x = lp_solve_new(*unprevented_twist_lp(w))
     if st != OPTIMAL:
         return st, False
     total = 0.0
@@ -360,12 +349,7 @@ def two_stage_measure(w: FloatArray, support: BoolArray, a_norm: FloatArray, h_n
         c_out[j] = 0.0
     if not support.any():
         return OPTIMAL, 0.0
-    cost, a, rl, ru, cl, cu = measure_lp(w, support, a_norm, h_norm, box, True)
-    rows, nv = a.shape
-    x = np.empty(nv)
-    y = np.empty(rows)
-    z = np.empty(nv)
-    st = lp_solve(cost, a, rl, ru, cl, cu, x, y, z, workspace(rows, nv))
+    st, x = lp_solve_new(*measure_lp(w, support, a_norm, h_norm, box, True))
     if st != OPTIMAL:
         return st, np.nan
     for j in range(n_c):

@@ -37,6 +37,7 @@ __all__ = [
     "interpreted",
     "lp_solve",
     "lp_solve_highs",
+    "lp_solve_new",
     "workspace",
 ]
 
@@ -70,6 +71,16 @@ def lp_solve(c: np.ndarray, A: np.ndarray, rl: np.ndarray, ru: np.ndarray, cl: n
                   cost[:nt], binv[:m, :m], work[:m, : 2 * m], cb[:m], yy[:m], alpha[:m], rhs[:m],
                   at[:n, :m], ITER_BASE + ITER_PER_VARIABLE * (m + n), BLAND_AFTER)
     return st
+
+
+@jit
+def lp_solve_new(c: np.ndarray, A: np.ndarray, rl: np.ndarray, ru: np.ndarray, cl: np.ndarray, cu: np.ndarray
+                 ) -> tuple[int, np.ndarray]:
+    """:func:`lp_solve` with its own workspace and outputs; ``(status, x)`` (duals dropped)."""
+    m, n = A.shape
+    x = np.empty(n)
+    st = lp_solve(c, A, rl, ru, cl, cu, x, np.empty(m), np.empty(n), workspace(m, n))
+    return st, x
 
 
 def lp_solve_highs(c: np.ndarray, A: np.ndarray, rl: np.ndarray, ru: np.ndarray, cl: np.ndarray, cu: np.ndarray,
