@@ -9,8 +9,10 @@ and decorated with :func:`jit`. It can then run two ways, from the same source:
   solved by the compiled dense simplex;
 * **interpreted** (``engine="highs"``, and always when numba is missing): :func:`interpreted`
   returns the plain-Python function with every call to another core function bound to *its*
-  plain-Python version and the core's one LP call, :func:`quasigrasp.core.lp.lp_solve`,
-  bound to HiGHS. Nothing is imported from numba on this path.
+  plain-Python version, the core's one LP call, :func:`quasigrasp.core.lp.lp_solve`, bound
+  to HiGHS and its one SVD, :func:`quasigrasp.core.linalg.svd_rows`, to LAPACK (numpy): the
+  libraries do in Python what the core's own loops do compiled. Nothing is imported from
+  numba on this path.
 
 Importing this module imports nothing from numba: ``import numba`` alone takes about 0.37 s
 here, more than a whole ``quasigrasp analyze``. The compiled code is cached in a directory
@@ -257,6 +259,19 @@ def interpreted(func: Any, lp_solver: Callable[..., int] | None = None) -> Calla
     return table[id(func.py_func)]  # a CoreFunction or, once active, numba's dispatcher
 
 
+def _library_primitive(cf: CoreFunction, solver: Callable[..., int]) -> Callable[..., Any] | None:
+    """What the interpreted core calls instead of ``cf``: the LP solver for the core's one LP call
+    (:func:`quasigrasp.core.lp.lp_solve`), LAPACK for its one SVD
+    (:func:`quasigrasp.core.linalg.svd_rows`); None for every other core function."""
+    if cf.__module__ == "quasigrasp.core.lp" and cf.__name__ == "lp_solve":
+        return solver
+    if cf.__module__ == "quasigrasp.core.linalg" and cf.__name__ == "svd_rows":
+        from .linalg import svd_rows_lapack
+
+        return svd_rows_lapack
+    return None
+
+
 def _build_variants(solver: Callable[..., int]) -> dict[int, Callable[..., Any]]:
     namespaces: dict[int, dict[str, Any]] = {}
     variants: dict[int, Callable[..., Any]] = {}
@@ -265,17 +280,18 @@ def _build_variants(solver: Callable[..., int]) -> dict[int, Callable[..., Any]]
         ns = namespaces.setdefault(id(f.__globals__), dict(f.__globals__))
         variants[id(cf)] = types.FunctionType(f.__code__, ns, f.__name__, f.__defaults__, f.__closure__)
     by_object: dict[int, Callable[..., Any]] = {}
-    lp_ids: set[int] = set()
+    bound: dict[int, Callable[..., Any]] = {}  # the primitives bound to libraries when interpreted
     for cf in _REGISTRY:
         objects = [cf] if cf.dispatcher is None else [cf, cf.dispatcher]
+        library = _library_primitive(cf, solver)
         for obj in objects:
             by_object[id(obj)] = variants[id(cf)]
-            if cf.__module__ == "quasigrasp.core.lp" and cf.__name__ == "lp_solve":  # the core's one LP call
-                lp_ids.add(id(obj))
+            if library is not None:
+                bound[id(obj)] = library
     for ns in namespaces.values():
         for key, value in list(ns.items()):
-            if id(value) in lp_ids:
-                ns[key] = solver
+            if id(value) in bound:
+                ns[key] = bound[id(value)]
             elif id(value) in by_object:
                 ns[key] = by_object[id(value)]
             elif key == "prange":

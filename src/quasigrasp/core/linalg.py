@@ -1,8 +1,10 @@
 """Dense linear algebra of the core: rank, null spaces, least squares, NNLS, least distance.
 
-Written in the subset of Python that numba compiles (see :mod:`.jit`); only numba's SVD of
-its LAPACK wrappers is used (each wrapper costs seconds of compilation).
+Written in the subset of Python that numba compiles (see :mod:`.jit`), without LAPACK: the
+SVD is the one-sided Jacobi method of :func:`svd_rows` (a LAPACK call through numba
+costs more than the whole rank test of a grasp, and each wrapper seconds of compilation).
 
+* :func:`svd_rows` - the one-sided Jacobi SVD the others use;
 * :func:`numerical_rank` - singular values above ``rtol * sigma_max``;
 * :func:`null_space_basis` - an orthonormal basis of the null space;
 * :func:`lstsq_min_norm` - the least-norm least-squares solution (numpy's ``lstsq`` cut-off);
@@ -26,42 +28,199 @@ from numpy.typing import NDArray
 from .jit import interpreted, jit
 
 __all__ = ["interpreted", "least_distance", "least_norm_on_face", "lstsq_min_norm", "nnls", "null_space_basis",
-           "numerical_rank"]
+           "numerical_rank", "row_norms", "svd_rows", "transposed"]
 
 FloatArray = NDArray[np.float64]
 _EPS = float(np.finfo(np.float64).eps)
 
 
 @jit
+def svd_rows(x: FloatArray, vt: FloatArray) -> FloatArray:
+    """The singular values of ``x`` (k x m, not changed), and into ``vt`` (k x k) the orthogonal
+    matrix whose rows make ``vt x`` have mutually orthogonal rows of norms ``s`` (returned
+    unsorted, row j of ``vt`` with ``s[j]``). For ``x = A^T``: ``A v_j = s_j u_j`` with
+    ``v_j = vt[j]``, an SVD of A.
+
+    Rows longer than their count (m > k) are first reduced to a k x k lower-triangular factor
+    with the same Gram matrix by Householder reflections; then the one-sided Jacobi method
+    (Hestenes) rotates pairs of rows until they are orthogonal to ``eps * m`` relative (rows
+    below ``eps`` of the whole matrix count as zero). Written here, not taken from LAPACK,
+    because numba's LAPACK SVD costs about 3 us a call on the 3 x n and 6 x n matrices of a
+    grasp, several times this (``benchmarks/per_call.py``).
+
+    >>> s = interpreted(svd_rows)(np.array([[3.0, 0.0, 0.0], [0.0, 4.0, 0.0]]), np.empty((2, 2)))
+    >>> sorted(s.tolist())
+    [3.0, 4.0]
+    """
+    k, m = x.shape
+    if m > k:  # x = [L 0] H_1 .. H_k: L L^T = x x^T
+        work = x.copy()
+        for j in range(k):
+            norm = 0.0
+            for i in range(j, m):
+                norm += work[j, i] * work[j, i]
+            norm = np.sqrt(norm)
+            if norm == 0.0:
+                continue
+            alpha = -norm if work[j, j] >= 0.0 else norm
+            v = work[j, j:].copy()
+            v[0] -= alpha
+            vv = 0.0
+            for i in range(v.size):
+                vv += v[i] * v[i]
+            if vv == 0.0:
+                continue
+            for r in range(j, k):
+                f = 0.0
+                for i in range(v.size):
+                    f += work[r, j + i] * v[i]
+                f *= 2.0 / vv
+                for i in range(v.size):
+                    work[r, j + i] -= f * v[i]
+        y = np.zeros((k, k))
+        for r in range(k):
+            for i in range(r + 1):
+                y[r, i] = work[r, i]
+    else:
+        y = x.copy()
+    n = y.shape[1]
+    for r in range(k):
+        for i in range(k):
+            vt[r, i] = 1.0 if r == i else 0.0
+    total = 0.0
+    for r in range(k):
+        for i in range(n):
+            total += y[r, i] * y[r, i]
+    floor = (_EPS * _EPS) * total
+    tol = _EPS * max(m, 1)
+    for _sweep in range(60):
+        rotated = False
+        for p in range(k - 1):
+            for q in range(p + 1, k):
+                alpha = 0.0
+                beta = 0.0
+                gamma = 0.0
+                for i in range(n):
+                    yp = y[p, i]
+                    yq = y[q, i]
+                    alpha += yp * yp
+                    beta += yq * yq
+                    gamma += yp * yq
+                if gamma == 0.0 or alpha <= floor or beta <= floor or abs(gamma) <= tol * np.sqrt(alpha * beta):
+                    continue
+                rotated = True
+                zeta = (beta - alpha) / (2.0 * gamma)
+                if abs(zeta) > 1e150:
+                    t = 0.5 / zeta
+                else:
+                    t = (1.0 if zeta >= 0.0 else -1.0) / (abs(zeta) + np.sqrt(1.0 + zeta * zeta))
+                c = 1.0 / np.sqrt(1.0 + t * t)
+                s = c * t
+                for i in range(n):
+                    yp = y[p, i]
+                    yq = y[q, i]
+                    y[p, i] = c * yp - s * yq
+                    y[q, i] = s * yp + c * yq
+                for i in range(k):
+                    vp = vt[p, i]
+                    vq = vt[q, i]
+                    vt[p, i] = c * vp - s * vq
+                    vt[q, i] = s * vp + c * vq
+        if not rotated:
+            break
+    return row_norms(y)
+
+
+def svd_rows_lapack(x: FloatArray, vt: FloatArray) -> FloatArray:
+    """:func:`svd_rows` by LAPACK (numpy's SVD): what the interpreted core calls, where a
+    Python loop would cost a hundred times more.
+
+    >>> s = svd_rows_lapack(np.array([[3.0, 0.0, 0.0], [0.0, 4.0, 0.0]]), np.empty((2, 2)))
+    >>> sorted(s.tolist())
+    [3.0, 4.0]
+    """
+    k = x.shape[0]
+    if k == 0:
+        return np.zeros(0)
+    _, s, vh = np.linalg.svd(x.T, full_matrices=True)  # x^T = U S V^T: x^T v_j = s_j u_j
+    vt[:, :] = vh
+    out = np.zeros(k)
+    out[: s.size] = s
+    return out
+
+
+@jit
+def row_norms(x: FloatArray) -> FloatArray:
+    """The Euclidean norm of each row of ``x``."""
+    out = np.empty(x.shape[0])
+    for j in range(x.shape[0]):
+        s = 0.0
+        for i in range(x.shape[1]):
+            s += x[j, i] * x[j, i]
+        out[j] = np.sqrt(s)
+    return out
+
+
+@jit
+def transposed(a: FloatArray) -> FloatArray:
+    """A C-contiguous copy of ``a^T``."""
+    m, n = a.shape
+    out = np.empty((n, m))
+    for i in range(m):
+        for j in range(n):
+            out[j, i] = a[i, j]
+    return out
+
+
+@jit
 def numerical_rank(a: FloatArray, rtol: float) -> int:
-    """Rank by SVD: singular values above ``rtol * sigma_max`` (0 for an empty or zero matrix)."""
-    if a.shape[0] == 0 or a.shape[1] == 0:
+    """Rank: singular values above ``rtol * sigma_max`` (0 for an empty or zero matrix), by
+    :func:`svd_rows` on the shorter side of ``a``."""
+    m, n = a.shape
+    if m == 0 or n == 0:
         return 0
-    s = np.linalg.svd(np.ascontiguousarray(a), full_matrices=False)[1]
-    if s[0] == 0.0:
+    k = min(m, n)
+    s = svd_rows(a if m <= n else transposed(a), np.empty((k, k)))
+    top = s.max()
+    if top == 0.0:
         return 0
     r = 0
     for v in s:
-        if v > rtol * s[0]:
+        if v > rtol * top:
             r += 1
     return r
 
 
 @jit
 def null_space_basis(a: FloatArray, rtol: float) -> FloatArray:
-    """Orthonormal basis (columns) of the null space of ``a`` (identity when ``a`` has no rows)."""
+    """Orthonormal basis (columns) of the null space of ``a`` (identity when ``a`` has no rows):
+    the right singular vectors whose singular values are at most ``rtol * sigma_max``, each
+    signed so that its largest entry is positive."""
     rows, cols = a.shape
     if rows == 0:
         return np.eye(cols)
     if cols == 0:
         return np.zeros((0, 0))
-    _, s, vt = np.linalg.svd(np.ascontiguousarray(a), full_matrices=True)
-    r = 0
-    if s.size and s[0] > 0.0:
-        for v in s:
-            if v > rtol * s[0]:
-                r += 1
-    return np.ascontiguousarray(vt[r:].T)
+    vt = np.empty((cols, cols))
+    s = svd_rows(transposed(a), vt)
+    top = s.max()
+    k = 0
+    for j in range(cols):
+        if not s[j] > rtol * top:
+            k += 1
+    out = np.empty((cols, k))
+    k = 0
+    for j in range(cols):
+        if not s[j] > rtol * top:
+            big = 0
+            for i in range(cols):
+                if abs(vt[j, i]) > abs(vt[j, big]):
+                    big = i
+            sign = 1.0 if vt[j, big] >= 0.0 else -1.0
+            for i in range(cols):
+                out[i, k] = sign * vt[j, i]
+            k += 1
+    return out
 
 
 @jit
@@ -102,23 +261,25 @@ def matmul(a: FloatArray, b: FloatArray) -> FloatArray:
 
 @jit
 def lstsq_min_norm(a: FloatArray, b: FloatArray, cutoff: float) -> FloatArray:
-    """Least-norm least-squares solution of ``a x = b`` by SVD, singular values below
-    ``cutoff * sigma_max`` dropped (``cutoff <= 0``: numpy's ``lstsq`` default,
-    ``eps * max(m, n)``)."""
+    """Least-norm least-squares solution of ``a x = b`` through the SVD of
+    :func:`svd_rows`, singular values at most ``cutoff * sigma_max`` dropped
+    (``cutoff <= 0``: numpy's ``lstsq`` default, ``eps * max(m, n)``)."""
     m, n = a.shape
     x = np.zeros(n)
     if m == 0 or n == 0:
         return x
-    u, s, vt = np.linalg.svd(np.ascontiguousarray(a), full_matrices=False)
-    cut = (cutoff if cutoff > 0.0 else _EPS * max(m, n)) * s[0]
-    for r in range(s.size):
-        if s[r] > cut:
-            f = 0.0
-            for i in range(m):
-                f += u[i, r] * b[i]
-            f /= s[r]
-            for j in range(n):
-                x[j] += vt[r, j] * f
+    vt = np.empty((n, n))
+    s = svd_rows(transposed(a), vt)  # a v_j = s_j u_j,  v_j = vt[j]
+    atb = rmatvec(a, b)
+    cut = (cutoff if cutoff > 0.0 else _EPS * max(m, n)) * s.max()
+    for j in range(n):
+        if s[j] > cut:
+            f = 0.0  # u_j^T b / s_j = v_j^T a^T b / s_j^2
+            for i in range(n):
+                f += vt[j, i] * atb[i]
+            f /= s[j] * s[j]
+            for i in range(n):
+                x[i] += vt[j, i] * f
     return x
 
 
@@ -254,9 +415,16 @@ def least_norm_on_face(a_eq: FloatArray, b_eq: FloatArray, a_in: FloatArray, b_i
             if ax[i] < b_in[i] - feasibility * (1.0 + abs(b_in[i])):
                 return x0, False
         return x0, True
-    rb = matmul(r_factor, basis)
-    uu, ss, vt = np.linalg.svd(rb, full_matrices=False)
-    c0 = rmatvec(uu, matvec(r_factor, x0))
+    rb = matmul(r_factor, basis)  # R N = U S V^T (svd_rows): R N v_j = s_j u_j
+    vt = np.empty((k, k))
+    ss = svd_rows(transposed(rb), vt)
+    t = rmatvec(rb, matvec(r_factor, x0))
+    c0 = np.empty(k)  # U^T R x0: u_j^T R x0 = v_j^T (R N)^T R x0 / s_j
+    for j in range(k):
+        f = 0.0
+        for i in range(k):
+            f += vt[j, i] * t[i]
+        c0[j] = f / ss[j]
     u_inv = np.empty((k, k))  # V S^-1: z = u_inv (w - c0)
     for i in range(k):
         for j in range(k):

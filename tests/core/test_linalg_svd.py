@@ -1,0 +1,103 @@
+"""The core's own SVD (one-sided Jacobi, :func:`quasigrasp.core.linalg.svd_rows`) against LAPACK.
+
+Rank, null space and least-norm least squares are built on it; each is checked against numpy
+(LAPACK) on random matrices of every shape the grasps produce (3 x n, 6 x n, n x 3, n x 6, up
+to 200 contacts), of chosen rank, with zero rows and huge or tiny scales; compiled (numba) and
+interpreted (where ``svd_rows`` is bound to LAPACK itself, so the compiled run is the real check).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from quasigrasp.core import linalg
+from quasigrasp.core.jit import HAVE_NUMBA, interpreted
+
+ENGINES = ["interpreted"] + (["compiled"] if HAVE_NUMBA else [])
+
+
+def _fn(name: str, engine: str):  # type: ignore[no-untyped-def]
+    func = getattr(linalg, name)
+    return func if engine == "compiled" else interpreted(func)
+
+
+def _matrix(seed: int) -> np.ndarray:
+    rng = np.random.default_rng(seed)
+    m = int(rng.choice([1, 2, 3, 5, 6, 8, 12, 40, 200]))
+    n = int(rng.choice([1, 2, 3, 6, 8]))
+    if rng.random() < 0.5:
+        m, n = n, m
+    r = int(rng.integers(0, min(m, n) + 1))
+    a = rng.standard_normal((m, r)) @ rng.standard_normal((r, n)) * 10.0 ** rng.uniform(-4, 4)
+    if rng.random() < 0.3:
+        a[rng.integers(m)] = 0.0
+    if rng.random() < 0.2:
+        a[:, rng.integers(n)] = 0.0
+    return a
+
+
+def _lapack_rank(a: np.ndarray, rtol: float) -> int:
+    s = np.linalg.svd(a, compute_uv=False)
+    return 0 if s.size == 0 or s[0] == 0.0 else int(np.sum(s > rtol * s[0]))
+
+
+@pytest.mark.parametrize("engine", ENGINES)
+@settings(max_examples=400, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1))
+def test_singular_values_match_lapack(engine: str, seed: int) -> None:
+    a = _matrix(seed)
+    k = a.shape[0]
+    vt = np.empty((k, k))
+    s = _fn("svd_rows", engine)(a, vt)
+    ref = np.linalg.svd(a, compute_uv=False)
+    top = max(ref.max(), 1e-300)
+    got = np.sort(s)[::-1][: ref.size]
+    np.testing.assert_allclose(got, ref, rtol=0, atol=1e-12 * top)
+    assert np.all(np.sort(s)[::-1][ref.size:] <= 1e-12 * top)  # the rows beyond the rank are zero
+    np.testing.assert_allclose(vt @ vt.T, np.eye(k), atol=1e-12)  # vt is orthogonal
+    rows = vt @ a  # mutually orthogonal rows of norms s
+    gram = rows @ rows.T
+    np.testing.assert_allclose(gram, np.diag(s * s), atol=1e-11 * top * top)
+
+
+@pytest.mark.parametrize("engine", ENGINES)
+@settings(max_examples=400, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1))
+def test_rank_null_space_and_least_squares_match_lapack(engine: str, seed: int) -> None:
+    a = _matrix(seed)
+    m, n = a.shape
+    rank = _lapack_rank(a, 1e-9)
+    assert _fn("numerical_rank", engine)(a, 1e-9) == rank
+    basis = _fn("null_space_basis", engine)(a, 1e-9)
+    assert basis.shape == (n, n - rank)
+    np.testing.assert_allclose(basis.T @ basis, np.eye(n - rank), atol=1e-12)
+    scale = max(np.abs(a).max(), 1e-300)
+    assert np.abs(a @ basis).max(initial=0.0) <= 1e-9 * scale * np.sqrt(n)
+    for j in range(basis.shape[1]):  # the sign convention: the largest entry is positive
+        col = basis[:, j]
+        assert col[np.argmax(np.abs(col))] > 0.0
+    b = np.random.default_rng(seed).standard_normal(m)
+    x = _fn("lstsq_min_norm", engine)(a, b, 0.0)
+    ref = np.linalg.lstsq(a, b, rcond=None)[0]
+    np.testing.assert_allclose(x, ref, atol=1e-7 * max(1.0, np.abs(ref).max()))
+
+
+@pytest.mark.parametrize("engine", ENGINES)
+def test_exact_degenerate_cases(engine: str) -> None:
+    rank = _fn("numerical_rank", engine)
+    null = _fn("null_space_basis", engine)
+    assert rank(np.zeros((3, 5)), 1e-9) == 0
+    assert rank(np.zeros((0, 3)), 1e-9) == 0
+    assert rank(np.ones((4, 3)), 1e-9) == 1
+    # parallel normals through one point: rank 2 planar wrenches (pure force pair)
+    w = np.array([[0.0, 0.0, 0.0], [1.0, -1.0, 1.0], [0.0, 0.0, 0.0]])
+    assert rank(w, 1e-9) == 1
+    np.testing.assert_array_equal(null(np.zeros((0, 3)), 1e-9), np.eye(3))
+    basis = null(np.array([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]), 1e-9)
+    np.testing.assert_allclose(basis, [[0.0], [0.0], [1.0]], atol=1e-15)
+    # a singular value just above and just below the cut
+    a = np.diag([1.0, 2e-9, 0.5e-9])
+    assert rank(a, 1e-9) == 2
