@@ -40,6 +40,7 @@ from numpy.typing import ArrayLike, NDArray
 from .core import closure as core_closure
 from .core import motion as core_motion
 from .core.jit import interpreted, resolve_engine
+from .core.lp import workspace
 from .core.motion import (
     FIRST_ORDER_STABLE,
     INDETERMINATE,
@@ -48,7 +49,7 @@ from .core.motion import (
     UNSTABLE,
 )
 from .core.motion import STATUS_NAMES as MOTION_STATUS_NAMES
-from .normalization import NormalizedArrays, drop_roundoff, normalize_arrays
+from .normalization import NormalizedArrays, normalize_arrays
 from .tolerances import DEFAULT_TOLERANCES, Tolerances
 from .validation import MAX_MAGNITUDE, GraspInputError
 
@@ -96,7 +97,7 @@ def _array(value: ArrayLike, field: str) -> FloatArray:
     if arr.dtype == object or arr.dtype.kind not in "biuf":
         kind = "complex numbers" if arr.dtype.kind == "c" else "not a rectangular array of real numbers"
         raise GraspInputError(field, f"expected real numbers, got {kind}")
-    arr = arr.astype(np.float64)
+    arr = np.ascontiguousarray(arr, dtype=np.float64)  # C order: the compiled kernels' one signature
     if not np.all(np.isfinite(arr)):
         raise GraspInputError(field, "contains non-finite numbers")
     if arr.size and float(np.abs(arr).max()) > MAX_MAGNITUDE:
@@ -137,10 +138,6 @@ def _check(W: ArrayLike, g: ArrayLike | None, b: ArrayLike | None, need_g: bool,
     return w, gv, bv
 
 
-def _c(a: FloatArray) -> FloatArray:
-    return np.ascontiguousarray(a, dtype=np.float64)
-
-
 @dataclass(frozen=True)
 class MotionBatch:
     """Answers of :func:`predict_motion_batch`, one row per grasp (physical units).
@@ -171,30 +168,20 @@ class MotionBatch:
         return int(self.status.shape[0])
 
 
-def _physical_twists(x: FloatArray, norm: NormalizedArrays) -> FloatArray:
-    """NormalizedGrasp.twist_to_physical, row by row (matrix form: the twist map is D)."""
-    return norm.velocity_scale[:, None] * drop_roundoff(norm.row_scale * x, axis=1) + 0.0
-
-
-def _motion_factors(norm: NormalizedArrays, mass_matrix: ArrayLike | None) -> FloatArray:
-    """R per grasp (``||R x||`` the tie-break's norm of a normalised twist x): the Euclidean norm of
-    the physical twist, ``R = V D``; with mass matrices (about W's reference point) the kinetic
-    energy, ``R = L^T V D`` with ``M = L L^T``."""
-    nb, n_q = norm.row_scale.shape
-    scale = norm.velocity_scale[:, None] * norm.row_scale
+def _cholesky_factors(mass_matrix: ArrayLike | None, nb: int, n_q: int) -> FloatArray:
+    """The Cholesky factors L (``M = L L^T``) of the grasps' mass matrices (about W's reference
+    point), or (B, 0, 0) without them: the tie-break's metric (:func:`quasigrasp.core.motion.motion_record`)."""
     if mass_matrix is None:
-        r = np.zeros((nb, n_q, n_q))
-        idx = np.arange(n_q)
-        r[:, idx, idx] = scale
-        return r
+        return np.zeros((nb, 0, 0))
     m = _array(mass_matrix, "mass_matrix")
     if m.shape != (nb, n_q, n_q):
         raise GraspInputError("mass_matrix", f"expected shape ({nb}, {n_q}, {n_q}), got {m.shape}")
+    if not np.allclose(m, np.swapaxes(m, 1, 2), rtol=1e-9, atol=1e-12 * float(np.abs(m).max(initial=0.0))):
+        raise GraspInputError("mass_matrix", "every mass matrix must be symmetric positive definite")
     try:
-        chol = np.linalg.cholesky(m)
+        return np.ascontiguousarray(np.linalg.cholesky(m))
     except np.linalg.LinAlgError:
         raise GraspInputError("mass_matrix", "every mass matrix must be symmetric positive definite") from None
-    return np.ascontiguousarray(np.swapaxes(chol, 1, 2) * scale[:, None, :])
 
 
 def predict_motion_batch(
@@ -206,6 +193,7 @@ def predict_motion_batch(
 
     ``W`` (B, n_q, n_c) wrench matrices, ``g`` (B, n_q) external wrenches, ``b`` (B, n_c)
     hand normal velocities J_n theta_dot (default 0), all physical. Each grasp runs
+    :func:`quasigrasp.core.motion.motion_record`: normalisation, then
     :func:`quasigrasp.core.motion.motion_one`, the function :func:`quasigrasp.predict_motion`
     runs: the same status, q_dot and forces. ``engine``: "auto" (compiled where numba is
     present), "fast" or "highs" (the core interpreted with HiGHS, grasp by grasp).
@@ -217,42 +205,28 @@ def predict_motion_batch(
     w, gv, bv = _check(W, g, b, True, True)
     engine = resolve_engine(engine)
     nb, n_q, n_c = w.shape
-    norm = normalize_arrays(w, gv, bv, length_scale=_length_scales(length_scale, nb))
+    ls = _length_scales(length_scale, nb)
+    length = np.zeros(nb) if ls is None else ls
+    chol = _cholesky_factors(mass_matrix, nb, n_q)
     status = np.full(nb, NUMERICAL_TROUBLE, dtype=np.int8)
-    x = np.full((nb, n_q), np.nan)
-    x_lp = np.full((nb, n_q), np.nan)
-    c = np.full((nb, n_c), np.nan)
-    maint = np.zeros((nb, n_c), dtype=np.bool_)
-    r_factor = _motion_factors(norm, mass_matrix)
-    wn, gn, bn = _c(norm.wrench_matrix), _c(norm.external_wrench), _c(norm.hand_normal_velocity)
-    tols = tolerances.as_array()
-    if engine == "fast" and nb:
-        core_motion.motion_batch(wn, gn, bn, r_factor, tols, _nchunks(nb, n_c), status, x, x_lp, c, maint)
-    fallback = status == NUMERICAL_TROUBLE
-    if fallback.any():
-        run = interpreted(core_motion.motion_single)
-        k = 2 * n_q + n_c
-        fout = np.empty(3 * n_q + n_q * n_q + 2 * n_c)
-        bout = np.empty(2 * n_c, dtype=np.bool_)
-        info = np.empty(core_motion.INFO_SIZE, dtype=np.int64)
-        for i in np.flatnonzero(fallback):
-            status[i] = run(wn[i], gn[i], bn[i], r_factor[i], tols, False, False, fout, bout, info)
-            x[i], x_lp[i], c[i], maint[i] = fout[:n_q], fout[n_q:2 * n_q], fout[2 * n_q:k], bout[:n_c]
-    ok = status <= INDETERMINATE
     q_dot = np.full((nb, n_q), np.nan)
     q_lp = np.full((nb, n_q), np.nan)
     forces = np.full((nb, n_c), np.nan)
-    q_dot[ok] = _physical_twists(x[ok], _subset(norm, ok))
-    q_lp[ok] = _physical_twists(x_lp[ok], _subset(norm, ok))
-    forces[ok] = norm.force_scale[ok, None] * c[ok] + 0.0
-    maint[~ok] = False
-    with np.errstate(invalid="ignore"):
-        residual = np.where(ok, core_motion.power_residual(gv, q_dot, bv, forces), np.nan)
+    maint = np.zeros((nb, n_c), dtype=np.bool_)
+    residual = np.full(nb, np.nan)
+    tols = tolerances.as_array()
+    if engine == "fast" and nb:
+        core_motion.motion_batch(w, gv, bv, length, chol, tols, _nchunks(nb, n_c), status, q_dot, q_lp, forces,
+                                 maint, residual)
+    fallback = status == NUMERICAL_TROUBLE
+    if fallback.any():
+        run = interpreted(core_motion.motion_record)
+        ws = interpreted(workspace)(n_c + n_q + 1, 2 * n_c + n_q + 1)
+        scratch = interpreted(core_motion.record_scratch)(n_q, n_c)
+        for i in np.flatnonzero(fallback):
+            status[i], residual[i] = run(w[i], gv[i], bv[i], float(length[i]), chol[i], tols, ws, scratch, q_dot[i],
+                                         q_lp[i], forces[i], maint[i])
     return MotionBatch(status, q_dot, forces, maint, residual, q_lp, fallback)
-
-
-def _subset(norm: NormalizedArrays, mask: BoolArray) -> NormalizedArrays:
-    return NormalizedArrays(*(a[mask] for a in norm))
 
 
 def form_closure_batch(W: ArrayLike, *, tolerances: Tolerances = DEFAULT_TOLERANCES,
@@ -272,23 +246,22 @@ def form_closure_batch(W: ArrayLike, *, tolerances: Tolerances = DEFAULT_TOLERAN
     """
     w, _, _ = _check(W, None, None, False, False)
     engine = resolve_engine(engine)
-    nb, _, n_c = w.shape
-    norm = normalize_arrays(w, length_scale=_length_scales(length_scale, w.shape[0]))
+    nb, n_q, n_c = w.shape
+    ls = _length_scales(length_scale, nb)
+    length = np.zeros(nb) if ls is None else ls
     status = np.full(nb, NUMERICAL_TROUBLE, dtype=np.int8)
     closed = np.zeros(nb, dtype=np.bool_)
     measure = np.full(nb, np.nan)
-    wn = _c(norm.wrench_matrix)
     tols = tolerances.as_array()
     if engine == "fast" and nb:
-        core_closure.form_closure_batch(wn, tols, _nchunks(nb, n_c), status, closed, measure)
+        core_closure.form_closure_batch(w, length, tols, _nchunks(nb, n_c), status, closed, measure)
     trouble = np.flatnonzero(status != 0)
     if trouble.size:
-        run = interpreted(core_closure.form_closure_single)
-        c_null = np.empty(n_c)
+        run = interpreted(core_closure.form_closure_record)
+        ws = interpreted(workspace)(n_c + n_q + 1, 2 * n_c + n_q + 1)
+        support, c_null = np.empty(n_c, dtype=np.bool_), np.empty(n_c)
         for i in trouble:
-            st, closed[i], d, _ = run(wn[i], tols, False, c_null)
-            measure[i] = d if closed[i] else 0.0
-            status[i] = st
+            status[i], closed[i], measure[i] = run(w[i], float(length[i]), tols, ws, support, c_null)
     return closed, measure
 
 
@@ -310,24 +283,24 @@ def strong_force_closure_batch(W: ArrayLike, g: ArrayLike, *, tolerances: Tolera
     """
     w, gv, _ = _check(W, g, None, True, False)
     engine = resolve_engine(engine)
-    nb, _, n_c = w.shape
-    norm = normalize_arrays(w, gv, length_scale=_length_scales(length_scale, w.shape[0]))
+    nb, n_q, n_c = w.shape
+    ls = _length_scales(length_scale, nb)
+    length = np.zeros(nb) if ls is None else ls
     status = np.full(nb, NUMERICAL_TROUBLE, dtype=np.int8)
     sfc = np.zeros(nb, dtype=np.bool_)
     objective = np.full(nb, np.nan)
-    wn, gn, fs = _c(norm.wrench_matrix), _c(norm.external_wrench), _c(norm.force_scale)
     tols = tolerances.as_array()
     if engine == "fast" and nb:
-        core_closure.strong_force_batch(wn, gn, fs, tols, _nchunks(nb, n_c), status, sfc, objective)
+        core_closure.strong_force_batch(w, gv, length, tols, _nchunks(nb, n_c), status, sfc, objective)
     trouble = np.flatnonzero(status != 0)
     if trouble.size:
-        run = interpreted(core_closure.strong_force_single)
+        run = interpreted(core_closure.strong_force_record)
+        ws = interpreted(workspace)(n_c + n_q + 1, 2 * n_c + n_q + 1)
         c_row, c_null = np.empty(n_c), np.empty(n_c)
         support = np.empty(n_c, dtype=np.bool_)
         flags = np.empty(4, dtype=np.bool_)
         for i in trouble:
-            st, objective[i] = run(wn[i], gn[i], float(fs[i]), tols, c_row, support, c_null, flags)
-            status[i] = st
+            status[i], objective[i] = run(w[i], gv[i], float(length[i]), tols, ws, c_row, support, c_null, flags)
             sfc[i] = flags[core_closure.FLAG_STRONG]
     return sfc, objective
 

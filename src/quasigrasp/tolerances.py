@@ -25,6 +25,10 @@ absolute tolerances below apply to numbers of order one.
                        (numpy's ``pinv`` default).
 ``roundoff``           reported numbers below this (relative) are printed as exactly 0, and a
                        least-distance program whose residual is below it is infeasible.
+``no_length``          a grasp in matrix form whose moments are at most this times its forces
+                       has no length (L = 1): pure forces, or normals through one point.
+``twist_roundoff``     entries of a twist mapped back to physical units below this times its
+                       largest (at least 1) are exactly 0.
 ``bland_after``        consecutive degenerate pivots of the dense simplex before Bland's rule.
 ``iteration_base``,    the dense simplex stops after ``base + per_variable * (m + n)``
 ``iterations_per_      iterations (then HiGHS takes over).
@@ -33,7 +37,7 @@ variable``
 
 Inside the compiled core the tolerances travel as the array :meth:`Tolerances.as_array`,
 indexed by the constants ``RANK``, ``FEASIBILITY``, ``POSITIVE``, ``OPTIMALITY``,
-``EQUILIBRIUM``, ``PINV_CUTOFF`` and ``ROUNDOFF`` of this module.
+``EQUILIBRIUM``, ``PINV_CUTOFF``, ``ROUNDOFF``, ``NO_LENGTH`` and ``TWIST_ROUNDOFF`` of this module.
 
 >>> DEFAULT_TOLERANCES.positive
 1e-09
@@ -45,11 +49,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["DEFAULT_TOLERANCES", "EQUILIBRIUM", "FEASIBILITY", "OPTIMALITY", "PINV_CUTOFF", "POSITIVE", "RANK",
-           "ROUNDOFF", "Tolerances"]
+__all__ = ["DEFAULT_TOLERANCES", "EQUILIBRIUM", "FEASIBILITY", "NO_LENGTH", "N_FLOATS", "OPTIMALITY", "PINV_CUTOFF",
+           "POSITIVE", "RANK", "ROUNDOFF", "SIMPLEX_TOLERANCES", "TWIST_ROUNDOFF", "SimplexTolerances",
+           "Tolerances"]
 
-RANK, FEASIBILITY, POSITIVE, OPTIMALITY, EQUILIBRIUM, PINV_CUTOFF, ROUNDOFF = range(7)
-_FLOATS = ("rank", "feasibility", "positive", "optimality", "equilibrium", "pinv_cutoff", "roundoff")
+_FLOATS = ("rank", "feasibility", "positive", "optimality", "equilibrium", "pinv_cutoff", "roundoff", "no_length",
+           "twist_roundoff")
+RANK, FEASIBILITY, POSITIVE, OPTIMALITY, EQUILIBRIUM, PINV_CUTOFF, ROUNDOFF, NO_LENGTH, TWIST_ROUNDOFF = range(9)
+#: the length of :meth:`Tolerances.as_array`
+N_FLOATS = len(_FLOATS)
 
 
 @dataclass(frozen=True, slots=True)
@@ -63,6 +71,8 @@ class Tolerances:
     equilibrium: float = 1e-7
     pinv_cutoff: float = 1e-15
     roundoff: float = 1e-12
+    no_length: float = 1e-12
+    twist_roundoff: float = 1e-14
     bland_after: int = 20
     iteration_base: int = 200
     iterations_per_variable: int = 50
@@ -92,3 +102,38 @@ class Tolerances:
 _ARRAYS: dict[Tolerances, np.ndarray] = {}
 
 DEFAULT_TOLERANCES = Tolerances()
+
+
+@dataclass(frozen=True, slots=True)
+class SimplexTolerances:
+    """The dense simplex's own tolerances (:mod:`quasigrasp.lp._simplex`), on the normalised LPs.
+
+    They are compiled into the simplex (numba freezes module constants), so they are not set per
+    call; a grasp's :class:`Tolerances` decide what its answers mean, these only how the engine
+    pivots. HiGHS has its own (its defaults).
+
+    ===============  ====================================================================
+    ``primal``       a basic variable further than this outside its bounds is infeasible
+    ``harris``       bound relaxation of the Harris ratio test (below ``primal``)
+    ``dual``         reduced costs (relative to 1 + max|c| in phase 2) that count as zero
+    ``pivot``        smallest usable |alpha_i| in a ratio test
+    ``singular``     smallest pivot accepted when (re)factorising the basis
+    ``degenerate``   a step below this is a degenerate pivot (counted towards Bland's rule)
+    ``accurate``     relative residual of ``[A -I] x = 0`` and ``B^T y = c_B`` below which the
+                     updated inverse is trusted at optimality without refactorising; also the
+                     relative tie of two ratios under Bland's rule
+    ``refactor``     pivots between refactorisations of the basis inverse
+    ===============  ====================================================================
+    """
+
+    primal: float = 1e-9
+    harris: float = 1e-10
+    dual: float = 1e-9
+    pivot: float = 1e-9
+    singular: float = 1e-11
+    degenerate: float = 1e-12
+    accurate: float = 1e-12
+    refactor: int = 50
+
+
+SIMPLEX_TOLERANCES = SimplexTolerances()

@@ -47,7 +47,7 @@ def test_core_imports_only_the_layers_below() -> None:
 
 def test_lp_simplex_is_below_the_analyses() -> None:
     mods = _imports(PACKAGE / "lp" / "_simplex.py", "quasigrasp.lp")
-    assert mods <= {"quasigrasp.core.jit"}, mods
+    assert mods == {"quasigrasp.core.jit", "quasigrasp.tolerances"}, mods  # its tolerances live in the one policy
 
 
 def test_import_compiles_nothing_and_loads_no_numba() -> None:

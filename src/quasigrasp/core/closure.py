@@ -18,14 +18,16 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ..tolerances import EQUILIBRIUM, FEASIBILITY, PINV_CUTOFF, POSITIVE, RANK
+from ..tolerances import DEFAULT_TOLERANCES, EQUILIBRIUM, FEASIBILITY, NO_LENGTH, PINV_CUTOFF, POSITIVE, RANK
 from .jit import interpreted, jit, prange
 from .linalg import lstsq_min_norm, null_space_basis, numerical_rank
 from .lp import INFEASIBLE, OPTIMAL, UNBOUNDED, lp_solve, lp_solve_new, workspace
+from .scaling import scale_problem
 
 __all__ = [
     "form_closure_batch",
     "form_closure_box",
+    "form_closure_record",
     "form_closure_rows",
     "form_closure_single",
     "interpreted",
@@ -34,6 +36,7 @@ __all__ = [
     "squeezable_support",
     "strong_force_batch",
     "strong_force_one",
+    "strong_force_record",
     "strong_force_single",
     "unprevented_twist",
     "unprevented_twist_lp",
@@ -393,26 +396,51 @@ def form_closure_single(w: FloatArray, tols: FloatArray, always_solve: bool, c_n
                             c_null)
 
 
+@jit
+def form_closure_record(w: FloatArray, length: float, tols: FloatArray, ws: tuple[Any, ...], support: BoolArray,
+                        c_null: FloatArray) -> tuple[int, bool, float]:
+    """One grasp of :func:`form_closure_batch` from its *physical* W: normalise
+    (:func:`quasigrasp.core.scaling.scale_problem`; ``length <= 0``: matrix form), then
+    :func:`form_closure_box`; ``(status, closed, d)`` with d = 0 without closure."""
+    n_q, n_c = w.shape
+    wn = np.empty((n_q, n_c))
+    rows = np.empty(n_q)
+    scale_problem(w, np.zeros(n_q), np.zeros(0), length, tols[NO_LENGTH], wn, np.empty(n_q), np.empty(0), rows)
+    st, closed, d, _ = form_closure_box(wn, tols, ws, support, False, False, c_null)
+    return st, closed, d if closed else 0.0
+
+
 @jit(parallel=True)
-def form_closure_batch(w: FloatArray, tols: FloatArray, nchunks: int, status: NDArray[np.int8], closed: BoolArray,
-                       measure: FloatArray) -> None:
-    """:func:`form_closure_box` for a stack of normalised W, ``prange`` over chunks."""
+def form_closure_batch(w: FloatArray, length: FloatArray, tols: FloatArray, nchunks: int, status: NDArray[np.int8],
+                       closed: BoolArray, measure: FloatArray) -> None:
+    """:func:`form_closure_record` for a stack of physical W, ``prange`` over chunks."""
     nb, n_q, n_c = w.shape
     for ch in prange(nchunks):
         ws = workspace(n_c + n_q + 1, 2 * n_c + n_q + 1)
         support = np.empty(n_c, dtype=np.bool_)
         c_null = np.empty(n_c)
         for i in range(ch, nb, nchunks):
-            st, cl, d, _ = form_closure_box(w[i], tols, ws, support, False, False, c_null)
-            status[i] = st
-            closed[i] = cl
-            measure[i] = d if cl else 0.0
+            status[i], closed[i], measure[i] = form_closure_record(w[i], length[i], tols, ws, support, c_null)
+
+
+@jit
+def strong_force_record(w: FloatArray, g: FloatArray, length: float, tols: FloatArray, ws: tuple[Any, ...],
+                        c_row: FloatArray, support: BoolArray, c_null: FloatArray, flags: BoolArray
+                        ) -> tuple[int, float]:
+    """One grasp of :func:`strong_force_batch` from its *physical* W and g: normalise, then
+    :func:`strong_force_one`; ``(status, objective)``, the flags in ``flags``."""
+    n_q, n_c = w.shape
+    wn = np.empty((n_q, n_c))
+    gn = np.empty(n_q)
+    rows = np.empty(n_q)
+    _, force, _ = scale_problem(w, g, np.zeros(0), length, tols[NO_LENGTH], wn, gn, np.empty(0), rows)
+    return strong_force_one(wn, gn, force, tols, ws, c_row, support, c_null, flags)
 
 
 @jit(parallel=True)
-def strong_force_batch(w: FloatArray, g: FloatArray, force: FloatArray, tols: FloatArray, nchunks: int,
+def strong_force_batch(w: FloatArray, g: FloatArray, length: FloatArray, tols: FloatArray, nchunks: int,
                        status: NDArray[np.int8], sfc: BoolArray, objective: FloatArray) -> None:
-    """:func:`strong_force_one` for a stack of normalised grasps, ``prange`` over chunks."""
+    """:func:`strong_force_record` for a stack of physical grasps, ``prange`` over chunks."""
     nb, n_q, n_c = w.shape
     for ch in prange(nchunks):
         ws = workspace(n_c + n_q + 1, 2 * n_c + n_q + 1)
@@ -421,7 +449,7 @@ def strong_force_batch(w: FloatArray, g: FloatArray, force: FloatArray, tols: Fl
         c_null = np.empty(n_c)
         flags = np.empty(4, dtype=np.bool_)
         for i in range(ch, nb, nchunks):
-            st, o = strong_force_one(w[i], g[i], force[i], tols, ws, c_row, support, c_null, flags)
+            st, o = strong_force_record(w[i], g[i], length[i], tols, ws, c_row, support, c_null, flags)
             status[i] = st
             sfc[i] = flags[FLAG_STRONG]
             objective[i] = o
@@ -431,15 +459,16 @@ def warm_up() -> None:
     """Compile (or load) the closure entry points on a tiny grasp."""
     w = np.array([[0.0, 0.0, 1.0, -1.0], [1.0, 1.0, 0.0, 0.0], [-1.0, 0.0, 1.0, 0.0]])
     g = np.array([0.0, -1.0, 0.0])
-    tols = np.full(7, 1e-9)
+    tols = DEFAULT_TOLERANCES.as_array()
     form_closure_single(w, tols, True, np.empty(4))
     two_stage_measure(w, np.ones(4, dtype=np.bool_), np.zeros((0, 4)), np.zeros(0), True, np.empty(4))
     max_null_intensities(w, np.empty(4))
-    squeezable_single(w, 1e-9, np.empty(4, dtype=np.bool_))
+    squeezable_single(w, DEFAULT_TOLERANCES.positive, np.empty(4, dtype=np.bool_))
     form_closure_rows(w, -np.eye(4), -np.ones(4), tols, np.empty(4))
     unprevented_twist(w, tols, np.empty(3))
     strong_force_single(w, g, 1.0, tols, np.empty(4), np.empty(4, dtype=np.bool_), np.empty(4),
                         np.empty(4, dtype=np.bool_))
-    form_closure_batch(w[None], tols, 1, np.empty(1, dtype=np.int8), np.empty(1, dtype=np.bool_), np.empty(1))
-    strong_force_batch(w[None], g[None], np.ones(1), tols, 1, np.empty(1, dtype=np.int8),
+    form_closure_batch(w[None], np.zeros(1), tols, 1, np.empty(1, dtype=np.int8), np.empty(1, dtype=np.bool_),
+                       np.empty(1))
+    strong_force_batch(w[None], g[None], np.zeros(1), tols, 1, np.empty(1, dtype=np.int8),
                        np.empty(1, dtype=np.bool_), np.empty(1))

@@ -88,6 +88,8 @@ class CoreFunction:
         self.py_func = func
         self.parallel = parallel
         self.dispatcher: Any = None
+        self.library: Callable[..., Any] | None = None  # run instead when interpreted (see jit)
+        self.lp_call = False
         self.__name__ = func.__name__
         self.__qualname__ = func.__qualname__
         self.__module__ = func.__module__
@@ -110,17 +112,28 @@ _LOCK = threading.RLock()
 _ACTIVE = False
 
 
-def jit(func: Callable[..., Any] | None = None, *, parallel: bool = False) -> Any:
-    """Register ``func`` as a core function (see the module docstring)."""
+def jit(func: Callable[..., Any] | None = None, *, parallel: bool = False,
+        library: Callable[..., Any] | None = None, lp_call: bool = False) -> Any:
+    """Register ``func`` as a core function (see the module docstring). ``library``: what the
+    interpreted core calls instead (a library doing the same, e.g. LAPACK); ``lp_call``: this is
+    the core's one LP call, which :func:`interpreted` binds to its ``lp_solver`` (default
+    ``library``, HiGHS)."""
 
     def wrap(f: Callable[..., Any]) -> CoreFunction:
         if _ACTIVE:
             raise RuntimeError(f"{f.__module__} must be listed in quasigrasp.core.jit.CORE_MODULES")
         cf = CoreFunction(f, parallel)
+        cf.library = library
+        cf.lp_call = lp_call
         _REGISTRY.append(cf)
         return cf
 
     return wrap(func) if func is not None else wrap
+
+
+#: numba's options for the core (part of the cache key). error_model="numpy": no zero-division
+#: checks, a tenth of the dense simplex's time; the core never divides by zero on purpose.
+NJIT_OPTIONS: dict[str, Any] = {"error_model": "numpy"}
 
 
 def _source_hash() -> str:
@@ -128,7 +141,8 @@ def _source_hash() -> str:
     versions and of where the package is installed."""
     _import_core()
     h = hashlib.sha256()
-    for name in sorted({cf.py_func.__module__ for cf in _REGISTRY}):
+    # the modules of the core functions, and tolerances.py: the simplex compiles its constants in
+    for name in sorted({cf.py_func.__module__ for cf in _REGISTRY} | {"quasigrasp.tolerances"}):
         module = sys.modules.get(name)
         path = getattr(module, "__file__", None)
         if path:
@@ -143,6 +157,7 @@ def _source_hash() -> str:
     except ImportError:  # pragma: no cover
         pass
     h.update(sys.version.encode())
+    h.update(repr(sorted(NJIT_OPTIONS.items())).encode())
     h.update(str(Path(__file__).resolve().parent).encode())  # numba's cache entries also depend on the path
     return h.hexdigest()[:16]
 
@@ -188,7 +203,7 @@ def activate() -> None:
             if directory is not None:
                 numba.config.CACHE_DIR = str(directory)
             for cf in _REGISTRY:
-                cf.dispatcher = numba.njit(cache=True, parallel=cf.parallel)(cf.py_func)
+                cf.dispatcher = numba.njit(cache=True, parallel=cf.parallel, **NJIT_OPTIONS)(cf.py_func)
         finally:
             numba.config.CACHE_DIR = previous
         # bind every call between core functions (and prange) to numba's objects
@@ -206,8 +221,8 @@ def activate() -> None:
 
 
 #: every module that holds core functions (imported before the core is handed to numba)
-CORE_MODULES = ("quasigrasp.lp._simplex", "quasigrasp.core.lp", "quasigrasp.core.linalg", "quasigrasp.core.motion",
-                "quasigrasp.core.closure")
+CORE_MODULES = ("quasigrasp.lp._simplex", "quasigrasp.core.lp", "quasigrasp.core.linalg", "quasigrasp.core.scaling",
+                "quasigrasp.core.motion", "quasigrasp.core.closure")
 
 
 def _import_core() -> None:
@@ -233,9 +248,12 @@ _DEFAULT_TABLE: dict[int, dict[int, Callable[..., Any]]] = {}  # the HiGHS varia
 
 
 def _default_lp_solver() -> Callable[..., int]:
-    from .lp import lp_solve_highs
-
-    return lp_solve_highs
+    """The library version of the core's LP call (HiGHS), as :mod:`.lp` registered it."""
+    _import_core()
+    for cf in _REGISTRY:
+        if cf.lp_call and cf.library is not None:
+            return cf.library
+    raise RuntimeError("the core has no LP call")  # pragma: no cover
 
 
 def interpreted(func: Any, lp_solver: Callable[..., int] | None = None) -> Callable[..., Any]:
@@ -260,16 +278,10 @@ def interpreted(func: Any, lp_solver: Callable[..., int] | None = None) -> Calla
 
 
 def _library_primitive(cf: CoreFunction, solver: Callable[..., int]) -> Callable[..., Any] | None:
-    """What the interpreted core calls instead of ``cf``: the LP solver for the core's one LP call
-    (:func:`quasigrasp.core.lp.lp_solve`), LAPACK for its one SVD
-    (:func:`quasigrasp.core.linalg.svd_rows`); None for every other core function."""
-    if cf.__module__ == "quasigrasp.core.lp" and cf.__name__ == "lp_solve":
-        return solver
-    if cf.__module__ == "quasigrasp.core.linalg" and cf.__name__ == "svd_rows":
-        from .linalg import svd_rows_lapack
-
-        return svd_rows_lapack
-    return None
+    """What the interpreted core calls instead of ``cf``: ``solver`` for the core's one LP call
+    (:func:`quasigrasp.core.lp.lp_solve`), the registered library for the others that have one
+    (LAPACK for :func:`quasigrasp.core.linalg.svd_rows`); None for every other core function."""
+    return solver if cf.lp_call else cf.library
 
 
 def _build_variants(solver: Callable[..., int]) -> dict[int, Callable[..., Any]]:

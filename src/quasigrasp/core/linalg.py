@@ -34,7 +34,25 @@ FloatArray = NDArray[np.float64]
 _EPS = float(np.finfo(np.float64).eps)
 
 
-@jit
+def svd_rows_lapack(x: FloatArray, vt: FloatArray) -> FloatArray:
+    """:func:`svd_rows` by LAPACK (numpy's SVD): what the interpreted core calls, where a
+    Python loop would cost a hundred times more.
+
+    >>> s = svd_rows_lapack(np.array([[3.0, 0.0, 0.0], [0.0, 4.0, 0.0]]), np.empty((2, 2)))
+    >>> sorted(s.tolist())
+    [3.0, 4.0]
+    """
+    k = x.shape[0]
+    if k == 0:
+        return np.zeros(0)
+    _, s, vh = np.linalg.svd(x.T, full_matrices=True)  # x^T = U S V^T: x^T v_j = s_j u_j
+    vt[:, :] = vh
+    out = np.zeros(k)
+    out[: s.size] = s
+    return out
+
+
+@jit(library=svd_rows_lapack)
 def svd_rows(x: FloatArray, vt: FloatArray) -> FloatArray:
     """The singular values of ``x`` (k x m, not changed), and into ``vt`` (k x k) the orthogonal
     matrix whose rows make ``vt x`` have mutually orthogonal rows of norms ``s`` (returned
@@ -110,7 +128,7 @@ def svd_rows(x: FloatArray, vt: FloatArray) -> FloatArray:
                     continue
                 rotated = True
                 zeta = (beta - alpha) / (2.0 * gamma)
-                if abs(zeta) > 1e150:
+                if abs(zeta) > 1e150:  # zeta * zeta would overflow: t = 1 / (2 zeta) to first order
                     t = 0.5 / zeta
                 else:
                     t = (1.0 if zeta >= 0.0 else -1.0) / (abs(zeta) + np.sqrt(1.0 + zeta * zeta))
@@ -129,24 +147,6 @@ def svd_rows(x: FloatArray, vt: FloatArray) -> FloatArray:
         if not rotated:
             break
     return row_norms(y)
-
-
-def svd_rows_lapack(x: FloatArray, vt: FloatArray) -> FloatArray:
-    """:func:`svd_rows` by LAPACK (numpy's SVD): what the interpreted core calls, where a
-    Python loop would cost a hundred times more.
-
-    >>> s = svd_rows_lapack(np.array([[3.0, 0.0, 0.0], [0.0, 4.0, 0.0]]), np.empty((2, 2)))
-    >>> sorted(s.tolist())
-    [3.0, 4.0]
-    """
-    k = x.shape[0]
-    if k == 0:
-        return np.zeros(0)
-    _, s, vh = np.linalg.svd(x.T, full_matrices=True)  # x^T = U S V^T: x^T v_j = s_j u_j
-    vt[:, :] = vh
-    out = np.zeros(k)
-    out[: s.size] = s
-    return out
 
 
 @jit

@@ -34,6 +34,14 @@ __all__ = [
     "OPTIMAL",
     "SINGULAR",
     "UNBOUNDED",
+    "WS_C",
+    "WS_CL",
+    "WS_CU",
+    "WS_RL",
+    "WS_RU",
+    "WS_X",
+    "WS_Y",
+    "WS_Z",
     "interpreted",
     "lp_solve",
     "lp_solve_highs",
@@ -48,28 +56,49 @@ ITER_BASE = DEFAULT_TOLERANCES.iteration_base
 ITER_PER_VARIABLE = DEFAULT_TOLERANCES.iterations_per_variable
 
 
+#: entries of :func:`workspace` after the simplex's own 13: buffers for one LP's data and
+#: solution (c, rl, ru, cl, cu, x, y, z), which a caller may fill instead of allocating them
+WS_C, WS_RL, WS_RU, WS_CL, WS_CU, WS_X, WS_Y, WS_Z = range(13, 21)
+
+
 @jit
 def workspace(m_max: int, n_max: int) -> tuple[Any, ...]:
-    """Workspace of :func:`lp_solve` for LPs of up to ``m_max`` rows and ``n_max`` columns."""
+    """Workspace of :func:`lp_solve` for LPs of up to ``m_max`` rows and ``n_max`` columns; its
+    entries ``WS_C`` .. ``WS_Z`` are spare buffers for one LP (longer than the LP: the simplex
+    reads only its first n or m entries)."""
     nt = m_max + n_max
     return (np.empty(m_max, dtype=np.int64), np.empty(nt, dtype=np.int64), np.empty(nt), np.empty(nt),
             np.empty(nt), np.empty(nt), np.empty((m_max, m_max)), np.empty((m_max, 2 * m_max)),
-            np.empty(m_max), np.empty(m_max), np.empty(m_max), np.empty(m_max), np.empty((n_max, m_max)))
+            np.empty(m_max), np.empty(m_max), np.empty(m_max), np.empty(m_max), np.empty((n_max, m_max)),
+            np.empty(n_max), np.empty(m_max), np.empty(m_max), np.empty(n_max), np.empty(n_max), np.empty(n_max),
+            np.empty(m_max), np.empty(n_max))
 
 
-@jit
+def lp_solve_highs(c: np.ndarray, A: np.ndarray, rl: np.ndarray, ru: np.ndarray, cl: np.ndarray, cu: np.ndarray,
+                   x: np.ndarray, y: np.ndarray, z: np.ndarray, ws: object = None) -> int:
+    """:func:`lp_solve` by HiGHS (the workspace is ignored): what the interpreted core calls."""
+    from ..lp.highs import solve_highs_arrays
+
+    m, n = A.shape
+    st, xx, yy, zz, _, _ = solve_highs_arrays(c[:n], A, rl[:m], ru[:m], cl[:n], cu[:n])
+    x[:n] = xx
+    y[:m] = yy
+    z[:n] = zz
+    return int(st)
+
+
+@jit(library=lp_solve_highs, lp_call=True)
 def lp_solve(c: np.ndarray, A: np.ndarray, rl: np.ndarray, ru: np.ndarray, cl: np.ndarray, cu: np.ndarray,
              x: np.ndarray, y: np.ndarray, z: np.ndarray, ws: tuple[Any, ...]) -> int:
-    """Solve one LP into ``x``, ``y``, ``z``; its status code (see the module docstring)."""
-    head, state, lo, up, val, cost, binv, work, cb, yy, alpha, rhs, at = ws
+    """Solve one LP into ``x``, ``y``, ``z``; its status code (see the module docstring). The
+    vectors may be longer than the LP (``A``'s shape is the LP's)."""
     m, n = A.shape
-    if m > head.shape[0] or n + m > state.shape[0] or n > at.shape[0]:
-        ws2 = workspace(m, n)
-        head, state, lo, up, val, cost, binv, work, cb, yy, alpha, rhs, at = ws2
-    nt = m + n
-    st, _ = _core(c, A, rl, ru, cl, cu, x, y, z, head[:m], state[:nt], lo[:nt], up[:nt], val[:nt],
-                  cost[:nt], binv[:m, :m], work[:m, : 2 * m], cb[:m], yy[:m], alpha[:m], rhs[:m],
-                  at[:n, :m], ITER_BASE + ITER_PER_VARIABLE * (m + n), BLAND_AFTER)
+    if m > ws[0].shape[0] or n + m > ws[1].shape[0] or n > ws[12].shape[0]:
+        ws = workspace(m, n)
+    # the workspace is passed whole (the simplex reads only its first m, n entries): each array
+    # view made here would cost an atomic reference count, a third of a small LP's time
+    st, _ = _core(c, A, rl, ru, cl, cu, x, y, z, ws[0], ws[1], ws[2], ws[3], ws[4], ws[5], ws[6], ws[7], ws[8],
+                  ws[9], ws[10], ws[11], ws[12], ITER_BASE + ITER_PER_VARIABLE * (m + n), BLAND_AFTER)
     return st
 
 
@@ -81,15 +110,3 @@ def lp_solve_new(c: np.ndarray, A: np.ndarray, rl: np.ndarray, ru: np.ndarray, c
     x = np.empty(n)
     st = lp_solve(c, A, rl, ru, cl, cu, x, np.empty(m), np.empty(n), workspace(m, n))
     return st, x
-
-
-def lp_solve_highs(c: np.ndarray, A: np.ndarray, rl: np.ndarray, ru: np.ndarray, cl: np.ndarray, cu: np.ndarray,
-                   x: np.ndarray, y: np.ndarray, z: np.ndarray, ws: object = None) -> int:
-    """:func:`lp_solve` by HiGHS (the workspace is ignored): what the interpreted core calls."""
-    from ..lp.highs import solve_highs_arrays
-
-    st, xx, yy, zz, _, _ = solve_highs_arrays(c, A, rl, ru, cl, cu)
-    x[:] = xx
-    y[:] = yy
-    z[:] = zz
-    return int(st)

@@ -36,10 +36,21 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ..tolerances import EQUILIBRIUM, FEASIBILITY, OPTIMALITY, POSITIVE, RANK, ROUNDOFF
+from ..tolerances import (
+    DEFAULT_TOLERANCES,
+    EQUILIBRIUM,
+    FEASIBILITY,
+    NO_LENGTH,
+    OPTIMALITY,
+    POSITIVE,
+    RANK,
+    ROUNDOFF,
+    TWIST_ROUNDOFF,
+)
 from .jit import interpreted, jit, prange
 from .linalg import least_norm_on_face, null_space_basis, numerical_rank
-from .lp import INFEASIBLE, OPTIMAL, UNBOUNDED, lp_solve, workspace
+from .lp import INFEASIBLE, OPTIMAL, UNBOUNDED, WS_C, WS_CL, WS_CU, WS_RL, WS_RU, WS_X, WS_Y, WS_Z, lp_solve, workspace
+from .scaling import scale_problem, twist_to_physical
 
 __all__ = [
     "FIRST_ORDER_STABLE",
@@ -52,13 +63,18 @@ __all__ = [
     "crushing_lp",
     "descent_lp",
     "force_formulation",
+    "force_formulation_into",
     "force_ranges",
     "interpreted",
     "largest_dual_support",
     "motion_batch",
     "motion_one",
+    "motion_physical",
+    "motion_record",
     "motion_single",
-    "power_residual",
+    "packed_size",
+    "record_scratch",
+    "residual_of",
     "uniqueness_cone_is_trivial",
     "velocity_formulation",
 ]
@@ -93,10 +109,27 @@ def velocity_formulation(w: FloatArray, g: FloatArray, b: FloatArray) -> tuple[F
 
 
 @jit
+def force_formulation_into(w: FloatArray, g: FloatArray, b: FloatArray, c: FloatArray, rl: FloatArray,
+                           ru: FloatArray, cl: FloatArray, cu: FloatArray) -> None:
+    """(15), (5), (6): ``min -b^T c  s.t.  W c = -g,  c >= 0`` (matrix ``W``), its vectors into
+    ``c, rl, ru, cl, cu`` (at least n_c, n_q, n_q, n_c, n_c long)."""
+    n_q, n_c = w.shape
+    for i in range(n_c):
+        c[i] = -b[i]
+        cl[i] = 0.0
+        cu[i] = np.inf
+    for k in range(n_q):
+        rl[k] = -g[k]
+        ru[k] = -g[k]
+
+
+@jit
 def force_formulation(w: FloatArray, g: FloatArray, b: FloatArray) -> tuple[FloatArray, ...]:
-    """(15), (5), (6): ``min -b^T c  s.t.  W c = -g,  c >= 0``, as ``(c, A, rl, ru, cl, cu)``."""
-    n_c = w.shape[1]
-    return (-b, np.ascontiguousarray(w), -g, -g, np.zeros(n_c), np.full(n_c, np.inf))
+    """:func:`force_formulation_into` as new arrays ``(c, A, rl, ru, cl, cu)``."""
+    n_q, n_c = w.shape
+    c, rl, ru, cl, cu = np.empty(n_c), np.empty(n_q), np.empty(n_q), np.empty(n_c), np.empty(n_c)
+    force_formulation_into(w, g, b, c, rl, ru, cl, cu)
+    return c, np.ascontiguousarray(w), rl, ru, cl, cu
 
 
 @jit
@@ -306,11 +339,11 @@ def motion_one(w: FloatArray, g: FloatArray, b: FloatArray, r_factor: FloatArray
     for i in range(n_c):
         maint[i] = False
         active[i] = False
-    c_lp = np.empty(n_c)
-    y_rows = np.empty(n_q)
-    z_cols = np.empty(n_c)
-    fc, fa, frl, fru, fcl, fcu = force_formulation(w, g, b)
-    st = lp_solve(fc, fa, frl, fru, fcl, fcu, c_lp, y_rows, z_cols, ws)
+    # the force formulation in the workspace's spare buffers (no allocation per grasp)
+    fc, frl, fru, fcl, fcu = ws[WS_C], ws[WS_RL], ws[WS_RU], ws[WS_CL], ws[WS_CU]
+    c_lp, y_rows, z_cols = ws[WS_X], ws[WS_Y], ws[WS_Z]
+    force_formulation_into(w, g, b, fc, frl, fru, fcl, fcu)
+    st = lp_solve(fc, w, frl, fru, fcl, fcu, c_lp, y_rows, z_cols, ws)
     if st == UNBOUNDED:
         if extras:
             cc, ca, crl, cru, ccl, ccu = crushing_lp(w, b)
@@ -442,51 +475,171 @@ def force_ranges(w: FloatArray, g: FloatArray, b: FloatArray, value: float, tol_
     return OPTIMAL
 
 
+#: the scalars at the end of :func:`motion_physical`'s ``fout``: power, hand power, residual
+OUT_POWER, OUT_HAND_POWER, OUT_RESIDUAL = range(3)
+
+
+@jit
+def packed_size(n_q: int, n_c: int) -> int:
+    """The length of :func:`motion_physical`'s ``fout``: q_dot, q_lp (n_q each), forces (n_c),
+    free directions (n_q * n_q, row-major, unit columns), the unit falling twist (n_q), the
+    crushing intensities (n_c), power, hand power, residual."""
+    return 4 * n_q + n_q * n_q + 2 * n_c + 3
+
+
+@jit
+def residual_of(g: FloatArray, q_dot: FloatArray, b: FloatArray, c: FloatArray) -> tuple[float, float, float]:
+    """``(-g^T q_dot, b^T c, residual)``: the powers of the duality theorem and
+    ``|(-g^T q_dot) - b^T c| / (1 + |g|^T |q_dot| + |b|^T |c|)`` (physical units)."""
+    power = 0.0
+    scale = 1.0
+    for k in range(g.size):
+        power -= g[k] * q_dot[k]
+        scale += abs(g[k]) * abs(q_dot[k])
+    hand = 0.0
+    for i in range(b.size):
+        hand += b[i] * c[i]
+        scale += abs(b[i]) * abs(c[i])
+    return power, hand, abs(power - hand) / scale
+
+
+@jit
+def unit_twist(twist_map: FloatArray, x: FloatArray, rtol: float, out: FloatArray) -> None:
+    """Into ``out``: the direction ``S^T D x`` (roundoff dropped) scaled to unit length."""
+    twist_to_physical(twist_map, 1.0, x, rtol, out)
+    s = 0.0
+    for k in range(out.size):
+        s += out[k] * out[k]
+    s = np.sqrt(s)
+    if s > 0.0:
+        for k in range(out.size):
+            out[k] /= s
+
+
+@jit
+def motion_physical(w: FloatArray, g: FloatArray, b: FloatArray, r_factor: FloatArray, tols: FloatArray,
+                    extras: bool, tie_break_lp: bool, twist_map: FloatArray, velocity_scale: float,
+                    force_scale: float, g_phys: FloatArray, b_phys: FloatArray, ws: tuple[Any, ...],
+                    fout: FloatArray, bout: BoolArray, info: NDArray[np.int64]) -> int:
+    """:func:`motion_one` on a normalised grasp, its answers mapped back to physical units
+    (``q_dot = V S^T D x``, ``c = F c_n``; ``twist_map = S^T D``), packed into ``fout``
+    (:func:`packed_size`: q_dot, q_lp, forces, unit free directions, unit falling twist,
+    crushing intensities, power, hand power, residual; NaN where the status has none) and
+    ``bout`` (maintained, active). The status code."""
+    n_q, n_c = w.shape
+    rtol = tols[TWIST_ROUNDOFF]
+    k = 2 * n_q + n_c
+    x = np.empty(n_q)
+    x_lp = np.empty(n_q)
+    c = np.empty(n_c)
+    free = np.empty((n_q, n_q))
+    cert = np.empty(n_q + n_c)
+    for j in range(fout.size):
+        fout[j] = np.nan
+    st = motion_one(w, g, b, r_factor, tols, extras, tie_break_lp, ws, x, x_lp, c, bout[:n_c], bout[n_c:], free,
+                    info, cert)
+    tail = k + n_q * n_q
+    if st <= INDETERMINATE:  # first_order_stable or indeterminate
+        q_dot = fout[:n_q]
+        twist_to_physical(twist_map, velocity_scale, x, rtol, q_dot)
+        twist_to_physical(twist_map, velocity_scale, x_lp, rtol, fout[n_q: 2 * n_q])
+        forces = fout[2 * n_q: k]
+        for i in range(n_c):
+            forces[i] = force_scale * c[i] + 0.0
+        for j in range(info[INFO_FREE_DIMENSION]):
+            col = np.empty(n_q)
+            unit_twist(twist_map, free[:, j].copy(), rtol, col)
+            for i in range(n_q):
+                fout[k + i * n_q + j] = col[i]
+        last = fout.size - 3
+        fout[last + OUT_POWER], fout[last + OUT_HAND_POWER], fout[last + OUT_RESIDUAL] = residual_of(
+            g_phys, q_dot, b_phys, forces)
+    elif info[INFO_CERTIFICATE]:
+        if st == UNSTABLE:
+            unit_twist(twist_map, cert[:n_q].copy(), rtol, fout[tail: tail + n_q])
+        elif st == INFEASIBLE_MOTION:
+            for i in range(n_c):
+                fout[tail + n_q + i] = cert[n_q + i]
+    return st
+
+
 @jit
 def motion_single(w: FloatArray, g: FloatArray, b: FloatArray, r_factor: FloatArray, tols: FloatArray,
-                  extras: bool, tie_break_lp: bool, fout: FloatArray, bout: BoolArray, info: NDArray[np.int64]) -> int:
-    """:func:`motion_one` with its own workspace (one grasp), its outputs packed to keep the call
-    cheap: ``fout`` = x_out (n_q), x_lp (n_q), c (n_c), free (n_q * n_q, row-major), cert
-    (n_q + n_c); ``bout`` = maintained (n_c), active (n_c)."""
+                  extras: bool, tie_break_lp: bool, twist_map: FloatArray, velocity_scale: float, force_scale: float,
+                  g_phys: FloatArray, b_phys: FloatArray, fout: FloatArray, bout: BoolArray,
+                  info: NDArray[np.int64]) -> int:
+    """:func:`motion_physical` with its own workspace (one grasp)."""
     n_q, n_c = w.shape
-    ws = workspace(n_q + 1 + n_c, 2 * n_c + 1 + n_q)
-    k = 2 * n_q + n_c
-    free = fout[k: k + n_q * n_q].reshape((n_q, n_q))
-    return motion_one(w, g, b, r_factor, tols, extras, tie_break_lp, ws, fout[:n_q], fout[n_q: 2 * n_q],
-                      fout[2 * n_q: k], bout[:n_c], bout[n_c:], free, info, fout[k + n_q * n_q:])
+    return motion_physical(w, g, b, r_factor, tols, extras, tie_break_lp, twist_map, velocity_scale, force_scale,
+                           g_phys, b_phys, workspace(n_q + 1 + n_c, 2 * n_c + 1 + n_q), fout, bout, info)
+
+
+@jit
+def record_scratch(n_q: int, n_c: int) -> tuple[Any, ...]:
+    """Scratch arrays of :func:`motion_record`, allocated once per batch chunk."""
+    return (np.empty((n_q, n_c)), np.empty(n_q), np.empty(n_c), np.empty(n_q), np.empty((n_q, n_q)),
+            np.empty((n_q, n_q)), np.empty(n_q), np.empty(n_c, dtype=np.bool_), np.empty((n_q, n_q)),
+            np.empty(INFO_SIZE, dtype=np.int64), np.empty(n_q + n_c))
+
+
+@jit
+def motion_record(w: FloatArray, g: FloatArray, b: FloatArray, length: float, chol: FloatArray, tols: FloatArray,
+                  ws: tuple[Any, ...], scratch: tuple[Any, ...], q_dot: FloatArray, q_lp: FloatArray,
+                  forces: FloatArray, maintained: BoolArray) -> tuple[int, float]:
+    """One grasp of :func:`motion_batch` from its *physical* arrays: normalise
+    (:func:`quasigrasp.core.scaling.scale_problem`; ``length <= 0``: matrix form), R for the
+    tie-break (``chol`` the Cholesky factor of the mass matrix, or empty: the Euclidean norm),
+    :func:`motion_one`, then the answers in physical units (as :func:`motion_physical`) into
+    the output rows (NaN, and no contact maintained, unless the status is first_order_stable or
+    indeterminate); ``(status, residual)``. ``scratch`` from :func:`record_scratch`."""
+    n_q, n_c = w.shape
+    wn, gn, bn, rows, twist_map, r_factor, x, active, free, info, cert = scratch
+    length, force, vel = scale_problem(w, g, b, length, tols[NO_LENGTH], wn, gn, bn, rows)
+    twist_map[:, :] = 0.0
+    r_factor[:, :] = 0.0
+    for k in range(n_q):
+        twist_map[k, k] = rows[k]
+    if chol.size:  # R = L^T V D: ||R x|| is the kinetic energy of the physical twist V D x
+        for i in range(n_q):
+            for j in range(n_q):
+                r_factor[i, j] = chol[j, i] * vel * rows[j]
+    else:
+        for k in range(n_q):
+            r_factor[k, k] = vel * rows[k]
+    st = motion_one(wn, gn, bn, r_factor, tols, False, False, ws, x, q_lp, forces, maintained, active, free, info,
+                    cert)
+    if st > INDETERMINATE:
+        for k in range(n_q):
+            q_dot[k] = np.nan
+            q_lp[k] = np.nan
+        for i in range(n_c):
+            forces[i] = np.nan
+            maintained[i] = False
+        return st, np.nan
+    rtol = tols[TWIST_ROUNDOFF]
+    twist_to_physical(twist_map, vel, x, rtol, q_dot)
+    x[:] = q_lp
+    twist_to_physical(twist_map, vel, x, rtol, q_lp)
+    for i in range(n_c):
+        forces[i] = force * forces[i] + 0.0
+    return st, residual_of(g, q_dot, b, forces)[2]
 
 
 @jit(parallel=True)
-def motion_batch(w: FloatArray, g: FloatArray, b: FloatArray, r_factor: FloatArray, tols: FloatArray,
-                 nchunks: int, status: NDArray[np.int8], x_out: FloatArray, x_lp: FloatArray, c_out: FloatArray,
-                 maint: BoolArray) -> None:
-    """:func:`motion_one` (without extras) for a stack of grasps, ``prange`` over ``nchunks`` chunks."""
+def motion_batch(w: FloatArray, g: FloatArray, b: FloatArray, length: FloatArray, chol: FloatArray,
+                 tols: FloatArray, nchunks: int, status: NDArray[np.int8], q_dot: FloatArray, q_lp: FloatArray,
+                 forces: FloatArray, maintained: BoolArray, residual: FloatArray) -> None:
+    """:func:`motion_record` for a stack of physical grasps, ``prange`` over ``nchunks`` chunks
+    (``chol`` (B, n_q, n_q), or (B, 0, 0) without mass matrices)."""
     nb, n_q, n_c = w.shape
     for ch in prange(nchunks):
         ws = workspace(n_c + n_q + 1, 2 * n_c + n_q + 1)
-        active = np.empty(n_c, dtype=np.bool_)
-        free = np.empty((n_q, n_q))
-        info = np.empty(INFO_SIZE, dtype=np.int64)
-        cert = np.empty(n_q + n_c)
+        scratch = record_scratch(n_q, n_c)
         for i in range(ch, nb, nchunks):
-            status[i] = motion_one(w[i], g[i], b[i], r_factor[i], tols, False, False, ws, x_out[i], x_lp[i],
-                                   c_out[i], maint[i], active, free, info, cert)
-
-
-def power_residual(g: FloatArray, q_dot: FloatArray, b: FloatArray, c: FloatArray) -> FloatArray:
-    """The duality theorem's check, ``|(-g^T q_dot) - b^T c| / (1 + |g|^T |q_dot| + |b|^T |c|)``,
-    over the last axis (one grasp or a stack; physical units).
-
-    >>> float(power_residual(np.array([0.0, -1.0, 0.0]), np.zeros(3), np.zeros(2), np.ones(2)))
-    0.0
-    """
-    if np.ndim(g) == 1:  # one grasp: dot products (4x faster than the reductions below)
-        scale = 1.0 + float(np.abs(g) @ np.abs(q_dot)) + float(np.abs(b) @ np.abs(c))
-        return np.float64(abs(float(-(g @ q_dot)) - float(b @ c)) / scale)
-    power = -np.sum(g * q_dot, axis=-1)
-    hand = np.sum(b * c, axis=-1)
-    scale = 1.0 + np.sum(np.abs(g) * np.abs(q_dot), axis=-1) + np.sum(np.abs(b) * np.abs(c), axis=-1)
-    return np.abs(power - hand) / scale
+            st, res = motion_record(w[i], g[i], b[i], length[i], chol[i], tols, ws, scratch, q_dot[i], q_lp[i],
+                                    forces[i], maintained[i])
+            status[i] = st
+            residual[i] = res
 
 
 def warm_up() -> None:
@@ -495,8 +648,11 @@ def warm_up() -> None:
     g = np.array([-0.5, -1.0, -0.5])
     b = np.zeros(3)
     r = np.eye(3)
-    motion_single(w, g, b, r, np.full(7, 1e-9), True, False, np.empty(3 * 3 + 3 * 3 + 3), np.empty(6, dtype=np.bool_),
-                  np.empty(INFO_SIZE, dtype=np.int64))
-    force_ranges(w, g, b, 0.0, 1e-9, np.empty(3), np.empty(3))
-    motion_batch(w[None], g[None], b[None], r[None], np.full(7, 1e-9), 1, np.empty(1, dtype=np.int8),
-                 np.empty((1, 3)), np.empty((1, 3)), np.empty((1, 3)), np.empty((1, 3), dtype=np.bool_))
+    tols = DEFAULT_TOLERANCES.as_array()
+    motion_single(w, g, b, r, tols, True, False, r, 1.0, 1.0, g, b, np.empty(interpreted(packed_size)(3, 3)),
+                  np.empty(6, dtype=np.bool_), np.empty(INFO_SIZE, dtype=np.int64))
+    force_ranges(w, g, b, 0.0, DEFAULT_TOLERANCES.feasibility, np.empty(3), np.empty(3))
+    for chol in (np.zeros((1, 0, 0)), r[None]):
+        motion_batch(w[None], g[None], b[None], np.ones(1), chol, tols, 1, np.empty(1, dtype=np.int8),
+                     np.empty((1, 3)), np.empty((1, 3)), np.empty((1, 3)), np.empty((1, 3), dtype=np.bool_),
+                     np.empty(1))

@@ -34,6 +34,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..core.jit import HAVE_NUMBA, jit
+from ..tolerances import SIMPLEX_TOLERANCES
 
 __all__ = [
     "HAVE_NUMBA",
@@ -60,13 +61,15 @@ STATUS_NAMES = {
     SINGULAR: "singular basis",
 }
 
-TOL_PRIMAL = 1e-9  # a basic variable further than this outside its bounds is infeasible
-TOL_HARRIS = 1e-10  # bound relaxation of the Harris ratio test (< TOL_PRIMAL)
-TOL_DUAL = 1e-9  # reduced costs (relative to 1 + max|c| in phase 2) that count as zero
-TOL_PIVOT = 1e-9  # smallest usable |alpha_i| in a ratio test
-TOL_SINGULAR = 1e-11  # smallest pivot accepted when (re)factorising the basis
-TOL_DEGENERATE = 1e-12  # a step below this is a degenerate pivot
-REFACTOR_EVERY = 50
+# the roles of these are documented in quasigrasp.tolerances.SimplexTolerances
+TOL_PRIMAL = SIMPLEX_TOLERANCES.primal
+TOL_HARRIS = SIMPLEX_TOLERANCES.harris
+TOL_DUAL = SIMPLEX_TOLERANCES.dual
+TOL_PIVOT = SIMPLEX_TOLERANCES.pivot
+TOL_SINGULAR = SIMPLEX_TOLERANCES.singular
+TOL_DEGENERATE = SIMPLEX_TOLERANCES.degenerate
+TOL_ACCURATE = SIMPLEX_TOLERANCES.accurate
+REFACTOR_EVERY = SIMPLEX_TOLERANCES.refactor
 
 # nonbasic states
 _AT_LOWER = 0
@@ -147,12 +150,12 @@ def _basic_values(
 
 @jit
 def _accurate(
-    at: np.ndarray, head: np.ndarray, val: np.ndarray, cb: np.ndarray, y: np.ndarray,
+    at: np.ndarray, head: np.ndarray, val: np.ndarray, cb: np.ndarray, y: np.ndarray, n: int, m: int,
 ) -> bool:
     """Whether the current values and ``y`` satisfy ``[A -I] (x, s) = 0`` and
-    ``B^T y = c_B`` to ~1e-12 (relative): then the optimality (or infeasibility) certificate
-    is exact enough without refactorising the updated ``B^{-1}``."""
-    n, m = at.shape
+    ``B^T y = c_B`` to ``TOL_ACCURATE`` (relative): then the optimality (or infeasibility) certificate
+    is exact enough without refactorising the updated ``B^{-1}``. (The workspace arrays may be
+    larger than the LP: ``n`` and ``m`` are its size.)"""
     scale = 1.0
     for j in range(n + m):
         v = abs(val[j])
@@ -162,7 +165,7 @@ def _accurate(
         s = -val[n + i]
         for j in range(n):
             s += at[j, i] * val[j]
-        if abs(s) > 1e-12 * scale:
+        if abs(s) > TOL_ACCURATE * scale:
             return False
     ymax = 1.0
     for i in range(m):
@@ -176,7 +179,7 @@ def _accurate(
                 d -= at[j, i] * y[i]
         else:
             d = cb[r] + y[j - n]
-        if abs(d) > 1e-12 * ymax:
+        if abs(d) > TOL_ACCURATE * ymax:
             return False
     return True
 
@@ -304,7 +307,7 @@ def _core(
                 q = j
                 qdir = dr
         if q < 0:
-            if not fresh and _accurate(at, head, val, cb, y):
+            if not fresh and _accurate(at, head, val, cb, y, n, m):
                 fresh = True  # the updated inverse is still accurate: no refactorisation
             if not fresh:
                 if not _refactor(A, head, binv, work):
@@ -358,7 +361,7 @@ def _core(
                     hit_up = True
                 if ratio == np.inf:
                     continue
-                eps = 1e-12 * (1.0 + ratio)
+                eps = TOL_ACCURATE * (1.0 + ratio)
                 if leave < 0 or ratio < tmin - eps or (ratio <= tmin + eps and j < head[leave]):
                     if ratio < tmin:
                         tmin = ratio

@@ -1,0 +1,165 @@
+"""The dimensionless problem every analysis solves (the policy of :mod:`quasigrasp.tolerances`).
+
+For a grasp ``(W, g, b)`` with moments about a point where the grasp's geometry is well above
+roundoff, and a characteristic length ``L``:
+
+* ``D = diag(1 on the force rows, 1/L on the moment rows)``; in matrix form (no contact points)
+  ``L = max|moment rows of W| / max|force rows of W|``, or 1 when the moments are at most
+  ``no_length`` times the forces;
+* ``F = max|D g|`` and ``V = max|b|`` (1 when zero);
+* the normalised problem is ``(D W, D g / F, b / V)``; twists map back as ``q_dot = V S^T D
+  q_dot_n`` (``S`` the shift of the moments, identity in matrix form), intensities as
+  ``c = F c_n``.
+
+For a grasp given by contact points the moments are taken about the contacts' centroid and
+``L`` is the largest distance of a contact (or the centre of mass) from it
+(:func:`normalize_contacts`). Written once; used by :meth:`quasigrasp.grasp.Grasp.normalized`,
+:func:`quasigrasp.normalization.normalize_arrays` and inside the batch kernels.
+
+>>> import numpy as np
+>>> w = np.array([[1.0, 0.0], [0.0, 1.0], [2.0, -4.0]])
+>>> wn, gn, bn, rows = np.empty((3, 2)), np.empty(3), np.empty(2), np.empty(3)
+>>> interpreted(scale_problem)(w, np.array([0.0, -3.0, 1.0]), np.array([0.5, 0.0]), 0.0, 1e-12,
+...                            wn, gn, bn, rows)
+(4.0, 3.0, 0.5)
+>>> wn[2].tolist(), gn.tolist()
+([0.5, -1.0], [0.0, -1.0, 0.08333333333333333])
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .jit import interpreted, jit
+
+__all__ = ["drop_roundoff_into", "interpreted", "normalize_contacts", "scale_batch", "scale_problem",
+           "twist_to_physical", "wrench_shift_into"]
+
+FloatArray = NDArray[np.float64]
+
+
+@jit
+def scale_problem(w: FloatArray, g: FloatArray, b: FloatArray, length: float, no_length: float, wn: FloatArray,
+                  gn: FloatArray, bn: FloatArray, row_scale: FloatArray) -> tuple[float, float, float]:
+    """Into ``wn, gn, bn, row_scale``: ``D W``, ``D g / F``, ``b / V`` and the diagonal of D;
+    returns ``(L, F, V)``. ``length <= 0``: L in matrix form (see the module docstring).
+    Loops, not array expressions: these allocate, a tenth of a batch kernel's time per grasp."""
+    n_q, n_c = w.shape
+    nf = 2 if n_q == 3 else 3
+    if length <= 0.0:
+        force_part = 0.0
+        moment_part = 0.0
+        for k in range(n_q):
+            for i in range(n_c):
+                if k < nf:
+                    force_part = max(force_part, abs(w[k, i]))
+                else:
+                    moment_part = max(moment_part, abs(w[k, i]))
+        length = 1.0 if moment_part <= no_length * force_part else moment_part / force_part
+    force = 0.0
+    for k in range(n_q):
+        row_scale[k] = 1.0 if k < nf else 1.0 / length
+        for i in range(n_c):
+            wn[k, i] = w[k, i] * row_scale[k]
+        force = max(force, abs(g[k] * row_scale[k]))
+    if force == 0.0:
+        force = 1.0
+    vel = 0.0
+    for i in range(b.size):
+        vel = max(vel, abs(b[i]))
+    if vel == 0.0:
+        vel = 1.0
+    for k in range(n_q):
+        gn[k] = g[k] * row_scale[k] / force
+    for i in range(b.size):
+        bn[i] = b[i] / vel
+    return float(length), float(force), float(vel)
+
+
+@jit
+def scale_batch(w: FloatArray, g: FloatArray, b: FloatArray, length: FloatArray, no_length: float, wn: FloatArray,
+                gn: FloatArray, bn: FloatArray, lengths: FloatArray, forces: FloatArray, velocities: FloatArray,
+                row_scale: FloatArray) -> None:
+    """:func:`scale_problem` for a stack of grasps (``length[i] <= 0``: matrix form)."""
+    for i in range(w.shape[0]):
+        lengths[i], forces[i], velocities[i] = scale_problem(w[i], g[i], b[i], length[i], no_length, wn[i], gn[i],
+                                                             bn[i], row_scale[i])
+
+
+@jit
+def wrench_shift_into(d: FloatArray, s: FloatArray) -> None:
+    """Into ``s``: S with ``S w`` the wrench w (about a point r) taken about ``r + d`` (the moment
+    becomes ``m - d x f``); a twist about ``r + d`` maps back to one about r by ``S^T``."""
+    n = s.shape[0]
+    s[:, :] = 0.0
+    for k in range(n):
+        s[k, k] = 1.0
+    if d.size == 2:
+        s[2, 0] = d[1]
+        s[2, 1] = -d[0]
+    else:  # rows 3..5: -[d]x on the force part
+        s[3, 1] = d[2]
+        s[3, 2] = -d[1]
+        s[4, 0] = -d[2]
+        s[4, 2] = d[0]
+        s[5, 0] = d[1]
+        s[5, 1] = -d[0]
+
+
+@jit
+def normalize_contacts(w: FloatArray, g: FloatArray, b: FloatArray, points: FloatArray, reference: FloatArray,
+                       com: FloatArray, no_length: float, wn: FloatArray, gn: FloatArray, bn: FloatArray,
+                       row_scale: FloatArray, twist_map: FloatArray, center: FloatArray) -> tuple[float, float, float]:
+    """The normalised problem of a grasp given by contact points (``points`` (n_c, dim); ``com``
+    the centre of mass, or empty; W and g about ``reference``): moments about the centroid
+    (into ``center``), ``L`` the largest distance of a contact or the centre of mass from it (1
+    when all coincide), ``twist_map = S^T D``. Returns ``(L, F, V)``; the arrays as
+    :func:`scale_problem`."""
+    n_c, dim = points.shape
+    n_q = w.shape[0]
+    center[:] = points.sum(axis=0) / n_c
+    far = 0.0
+    for i in range(n_c):
+        s = 0.0
+        for k in range(dim):
+            s += (points[i, k] - center[k]) ** 2
+        far = max(far, s)
+    length = float(np.sqrt(far))
+    if com.size:
+        s = 0.0
+        for k in range(dim):
+            s += (com[k] - center[k]) ** 2
+        length = max(length, float(np.sqrt(s)))
+    if length <= 0.0:
+        length = 1.0
+    shift = np.empty((n_q, n_q))
+    wrench_shift_into(center - reference, shift)
+    result = scale_problem(shift @ w, shift @ g, b, length, no_length, wn, gn, bn, row_scale)
+    twist_map[:, :] = shift.T * row_scale.reshape((1, n_q))
+    return result
+
+
+@jit
+def drop_roundoff_into(v: FloatArray, rtol: float) -> None:
+    """Set the entries of ``v`` below ``rtol`` times its largest (at least 1) to exactly 0, and
+    -0.0 to 0.0: the roundoff of mapping a normalised twist back."""
+    big = 1.0
+    for k in range(v.size):
+        big = max(big, abs(v[k]))
+    for k in range(v.size):
+        v[k] = 0.0 if abs(v[k]) < rtol * big else v[k] + 0.0
+
+
+@jit
+def twist_to_physical(twist_map: FloatArray, scale: float, x: FloatArray, rtol: float, out: FloatArray) -> None:
+    """Into ``out``: ``scale * (S^T D x)`` with its roundoff dropped (:func:`drop_roundoff_into`)."""
+    n = x.size
+    for i in range(n):
+        s = 0.0
+        for k in range(n):
+            s += twist_map[i, k] * x[k]
+        out[i] = s
+    drop_roundoff_into(out, rtol)
+    for i in range(n):
+        out[i] = scale * out[i] + 0.0
