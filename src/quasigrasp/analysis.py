@@ -1,4 +1,4 @@
-"""All the analyses of one grasp, as ``quasigrasp analyze`` reports them (SPEC.md).
+"""All the analyses of one grasp, as ``quasigrasp analyze`` reports them.
 
 >>> import quasigrasp as qg
 >>> g = qg.Grasp.planar([[0, 0], [1, 0], [0, 0.5]], [[0, 1], [0, 1], [1, 0]],
@@ -10,7 +10,6 @@
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from typing import Any
 
@@ -26,6 +25,7 @@ from .grasp import Grasp, as_grasp
 from .motion import MotionResult, predict_motion
 from .motion.forces import ForceAnalysis, force_indeterminacy
 from .motion.sensitivity import Sensitivity, motion_sensitivity
+from .results import to_json_value
 from .validation import GraspInputError
 
 __all__ = ["GraspAnalysis", "analyze"]
@@ -33,7 +33,9 @@ __all__ = ["GraspAnalysis", "analyze"]
 
 @dataclass(frozen=True)
 class GraspAnalysis:
-    """Closure, motion, force indeterminacy and sensitivities of one grasp."""
+    """Closure, motion, force indeterminacy and sensitivities of one grasp: the results of each
+    analysis (each a :class:`quasigrasp.results.Result` with its own status), and
+    ``closure`` ("form", "strong_force" or "force")."""
 
     grasp: Grasp
     form: FormClosureResult
@@ -45,10 +47,10 @@ class GraspAnalysis:
     second_order: Any = None  # HigherOrderResult, or a str saying why it could not be done
 
     def to_dict(self) -> dict[str, Any]:
-        """The ``analyze --json`` object (SPEC.md keys, and more)."""
+        """The ``analyze --json`` object."""
         g = self.grasp
         ng = g.normalized()
-        return _json_safe({
+        return to_json_value({
             "n_q": g.n_q,
             "n_c": g.n_c,
             "rank": self.form.rank,
@@ -65,17 +67,6 @@ class GraspAnalysis:
         })
 
 
-def _json_safe(value: Any) -> Any:
-    """Non-finite floats become None (JSON has no inf/nan): an unbounded range reads null."""
-    if isinstance(value, dict):
-        return {k: _json_safe(v) for k, v in value.items()}
-    if isinstance(value, list | tuple):
-        return [_json_safe(v) for v in value]
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    return value
-
-
 def analyze(
     grasp: Grasp,
     engine: str = "auto",
@@ -89,7 +80,7 @@ def analyze(
 
     ``second_order`` ("object_faces" or "hand_faces"): for a first-order indeterminate
     velocity, also check the potential energy to second order along the free directions
-    (:func:`quasigrasp.simulation.stability.resolve_indeterminate`), modelling the contacts as
+    (:func:`quasigrasp.motion.second_order.resolve_indeterminate`), modelling the contacts as
     flat object faces on fixed hand points, or object vertices on flat hand faces."""
     grasp = as_grasp(grasp)
     form = form_closure(grasp, normalization, engine)
@@ -106,7 +97,7 @@ def analyze(
         elif grasp.points is None or grasp.gravity is None:
             higher = "needs contact points and gravity (the potential energy)"
         else:
-            from .simulation.stability import resolve_indeterminate
+            from .motion.second_order import resolve_indeterminate
 
             higher = resolve_indeterminate(grasp, motion, model=second_order)
     return GraspAnalysis(grasp, form, strong, closure_type(form, strong), motion, forces, sens, higher)

@@ -24,6 +24,7 @@ from ..core import closure as core
 from ..core.jit import interpreted, resolve_engine, run_core
 from ..grasp import Grasp, as_grasp
 from ..lp import LinearProgram
+from ..results import ClosureStatus, Result
 from ..tolerances import DEFAULT_TOLERANCES, Tolerances
 from ..validation import GraspInputError, as_matrix, as_vector
 
@@ -60,15 +61,17 @@ class Normalization:
 
 
 @dataclass(frozen=True)
-class FormClosureResult:
+class FormClosureResult(Result):
     """Outcome of the form-closure test.
 
-    ``measure`` is d (0 when there is no form closure); ``lp_measure`` the LP's optimum as
-    solved (positive for rank-deficient grasps that the LP alone would pass);
-    ``null_intensities`` the optimal c_{n,null}; ``certificate`` an unprevented twist when
-    there is no form closure (None otherwise).
+    ``status`` closed (form closure) or open; ``measure`` is d (0 when there is no form
+    closure); ``lp_measure`` the LP's optimum as solved (positive for rank-deficient grasps
+    that the LP alone would pass); ``null_intensities`` the optimal c_{n,null};
+    ``certificate`` an unprevented twist when there is no form closure (None otherwise);
+    ``message`` why.
     """
 
+    status: ClosureStatus
     form_closure: bool
     measure: float
     lp_measure: float
@@ -76,19 +79,7 @@ class FormClosureResult:
     rank: int
     full_rank: bool
     certificate: FloatArray | None
-    reason: str
-
-    def to_dict(self) -> dict[str, object]:
-        return {
-            "form_closure": self.form_closure,
-            "measure": self.measure,
-            "lp_measure": self.lp_measure,
-            "null_intensities": self.null_intensities.tolist(),
-            "rank": self.rank,
-            "full_rank": self.full_rank,
-            "certificate": None if self.certificate is None else self.certificate.tolist(),
-            "reason": self.reason,
-        }
+    message: str
 
 
 def form_closure_lp(w: FloatArray, normalization: Normalization | None = None) -> LinearProgram:
@@ -182,6 +173,7 @@ def form_closure(
             phys = ng.twist_direction_to_physical(z)
             certificate = phys / np.linalg.norm(phys)
     return FormClosureResult(
+        status=ClosureStatus.CLOSED if closed else ClosureStatus.OPEN,
         form_closure=bool(closed),
         measure=float(d) if closed else 0.0,
         lp_measure=float(d),
@@ -189,5 +181,5 @@ def form_closure(
         rank=rank,
         full_rank=bool(full_rank),
         certificate=certificate,
-        reason=reason,
+        message=reason,
     )

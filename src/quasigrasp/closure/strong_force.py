@@ -21,7 +21,7 @@ with the slack d on S only: ``max d  s.t.  W c = 0, c_i >= d (i in S), c >= 0, b
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -30,6 +30,7 @@ from ..core import closure as core
 from ..core.jit import resolve_engine, run_core
 from ..grasp import Grasp, as_grasp
 from ..lp import LinearProgram, LPStatus, solve
+from ..results import ClosureStatus, Result, json_meta
 from ..validation import GraspInputError
 from .form import FormClosureResult, Normalization, form_closure
 
@@ -129,17 +130,20 @@ def two_stage_measure(
 
 
 @dataclass(frozen=True)
-class StrongForceClosureResult:
+class StrongForceClosureResult(Result):
     """Outcome of the strong-force-closure test.
 
-    ``strong_force_closure`` follows Theorem 3. ``objective``/``null_intensities`` are the
-    printed LP (37)'s (nan/None when ``lp_feasible`` is False: the box (28) cannot hold
-    ``c_row + c_null >= 0``, although Theorem 3 may hold). ``row_intensities`` is c_row
-    (physical units); ``squeezable`` the contacts whose intensities can grow without bound;
+    ``status`` closed (strong force closure, Theorem 3) or open, as ``strong_force_closure``.
+    ``objective``/``null_intensities`` are the printed LP (37)'s (nan - null in JSON - and
+    None when ``lp_feasible`` is False: the box (28) cannot hold ``c_row + c_null >= 0``,
+    although Theorem 3 may hold). ``row_intensities`` is c_row (physical units);
+    ``squeezable`` the contacts whose intensities can grow without bound;
     ``max_null_intensities`` the per-contact brute-force LP values; ``measure`` the two-stage
-    quantitative measure (0 without squeezable contacts).
+    quantitative measure (0 without squeezable contacts) and ``measure_intensities`` its c;
+    ``message`` why.
     """
 
+    status: ClosureStatus
     strong_force_closure: bool
     objective: float
     null_intensities: FloatArray | None
@@ -151,24 +155,8 @@ class StrongForceClosureResult:
     measure: float
     measure_intensities: FloatArray
     nullity: int
-    form_closure: bool
-    reason: str
-
-    def to_dict(self) -> dict[str, object]:
-        return {
-            "strong_force_closure": self.strong_force_closure,
-            "objective": None if not self.lp_feasible else self.objective,
-            "null_intensities": None if self.null_intensities is None else self.null_intensities.tolist(),
-            "lp_feasible": self.lp_feasible,
-            "row_intensities": self.row_intensities.tolist(),
-            "in_equilibrium": self.in_equilibrium,
-            "squeezable": self.squeezable.tolist(),
-            "max_null_intensities": None if self.max_null_intensities is None
-            else self.max_null_intensities.tolist(),
-            "measure": self.measure,
-            "nullity": self.nullity,
-            "reason": self.reason,
-        }
+    form_closure: bool = field(metadata=json_meta(json=False))  # the form-closure section says it
+    message: str = ""
 
 
 def strong_force_closure(
@@ -241,6 +229,7 @@ def strong_force_closure(
         if not lp_feasible:
             reason += " (the printed LP (37) is infeasible within the box (28) for this g_ext)"
     return StrongForceClosureResult(
+        status=ClosureStatus.CLOSED if sfc else ClosureStatus.OPEN,
         strong_force_closure=sfc,
         objective=objective,
         null_intensities=c_null,
@@ -253,12 +242,12 @@ def strong_force_closure(
         measure_intensities=measure_c,
         nullity=nullity,
         form_closure=form.form_closure,
-        reason=reason,
+        message=reason,
     )
 
 
 def closure_type(form: FormClosureResult, strong: StrongForceClosureResult) -> str:
-    """SPEC.md's classification: "form", "strong_force" or "force"."""
+    """The closure class of ``analyze``: "form", "strong_force" or "force"."""
     if form.form_closure:
         return "form"
     if strong.strong_force_closure:

@@ -13,7 +13,7 @@ of each c_i over C* (2 n_c small LPs, :func:`quasigrasp.core.motion.force_ranges
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -22,6 +22,7 @@ from ..core import motion as core
 from ..core.jit import resolve_engine, run_core
 from ..grasp import Grasp, as_grasp, numerical_rank
 from ..lp import LinearProgram, LPStatus, solve
+from ..results import ForceStatus, Result
 from ..validation import GraspInputError, as_vector
 from .velocity import MotionResult, MotionStatus
 
@@ -31,28 +32,26 @@ FloatArray = NDArray[np.float64]
 
 
 @dataclass(frozen=True)
-class ForceAnalysis:
+class ForceAnalysis(Result):
     """Uniqueness of the wrench intensities and, when not unique, their ranges over C*.
 
-    ``unique`` (None when the motion has no equilibrium); ``lower``/``upper`` per-contact
-    bounds of c_i over all optimal intensities (physical units); ``null_dimension`` the
-    dimension of the null space of W_n restricted to the contacts that may carry force.
+    ``status`` unique, indeterminate or no_equilibrium (as ``unique``: True, False, None);
+    ``lower``/``upper`` per-contact bounds of c_i over all optimal intensities (physical
+    units); ``null_dimension`` the dimension of the null space of W_n restricted to the
+    contacts that may carry force.
     """
 
+    status: ForceStatus = field(init=False)
     unique: bool | None
     lower: FloatArray | None
     upper: FloatArray | None
     null_dimension: int
     message: str
 
-    def to_dict(self) -> dict[str, object]:
-        return {
-            "unique": self.unique,
-            "lower": None if self.lower is None else self.lower.tolist(),
-            "upper": None if self.upper is None else self.upper.tolist(),
-            "null_dimension": self.null_dimension,
-            "message": self.message,
-        }
+    def __post_init__(self) -> None:
+        status = ForceStatus.NO_EQUILIBRIUM if self.unique is None else (
+            ForceStatus.UNIQUE if self.unique else ForceStatus.INDETERMINATE)
+        object.__setattr__(self, "status", status)
 
 
 def force_indeterminacy(grasp: Grasp, motion: MotionResult, engine: str = "auto",
@@ -109,22 +108,24 @@ def force_indeterminacy(grasp: Grasp, motion: MotionResult, engine: str = "auto"
 
 
 @dataclass(frozen=True)
-class TorqueSolution:
+class TorqueSolution(Result):
     """Solution of eq (40) for c_n and the unspecified joint torques.
 
-    ``unique`` when the system determines them; ``residual`` of the equations;
-    ``nonnegative`` whether c_n >= 0 (compressive) holds.
+    ``status`` unique when the system determines them (``unique``), else indeterminate (the
+    least-norm solution); ``residual`` of the equations; ``nonnegative`` whether c_n >= 0
+    (compressive) holds.
     """
 
+    status: ForceStatus = field(init=False)
     contact_forces: FloatArray
     joint_torques: FloatArray
     unique: bool
     residual: float
     nonnegative: bool
+    message: str = ""
 
-    def to_dict(self) -> dict[str, object]:
-        return {"contact_forces": self.contact_forces.tolist(), "joint_torques": self.joint_torques.tolist(),
-                "unique": self.unique, "residual": self.residual, "nonnegative": self.nonnegative}
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "status", ForceStatus.UNIQUE if self.unique else ForceStatus.INDETERMINATE)
 
 
 def intensities_from_torques(
@@ -171,4 +172,6 @@ def intensities_from_torques(
     unique = numerical_rank(a, grasp.tolerances.rank) == a.shape[1]
     scale = 1.0 + float(np.abs(c).max(initial=0.0))
     return TorqueSolution(c + 0.0, tau_full + 0.0, unique, resid,
-                          bool(np.all(c >= -grasp.tolerances.feasibility * scale)))
+                          bool(np.all(c >= -grasp.tolerances.feasibility * scale)),
+                          "eq (40) determines c_n and the unspecified torques" if unique else
+                          "eq (40) is underdetermined: the least-norm solution")

@@ -13,12 +13,13 @@ the active contacts P are linearly independent, ``d c_P / d g_ext = -W_P^+``.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import NDArray
 
 from ..grasp import Grasp, as_grasp, numerical_rank
+from ..results import Result, ValidityStatus
 from .velocity import MotionResult, MotionStatus
 
 __all__ = ["Sensitivity", "motion_sensitivity"]
@@ -27,15 +28,17 @@ FloatArray = NDArray[np.float64]
 
 
 @dataclass(frozen=True)
-class Sensitivity:
+class Sensitivity(Result):
     """Linear sensitivities of the prediction (physical units), valid locally.
 
+    ``status`` valid, or not_applicable (``valid`` False: no unique first-order motion);
     ``velocity_per_hand_velocity`` (n_q x n_c): d q_dot / d (J_n theta_dot);
     ``velocity_per_joint_velocity`` (n_q x n_theta) when J_n is known (eq 14);
     ``force_per_external_wrench`` (n_c x n_q): d c_n / d g_ext (eq 16).
     ``square`` says whether eq (14), (16) apply as printed (W_n square and nonsingular).
     """
 
+    status: ValidityStatus = field(init=False)
     valid: bool
     square: bool
     velocity_per_hand_velocity: FloatArray | None
@@ -43,18 +46,8 @@ class Sensitivity:
     force_per_external_wrench: FloatArray | None
     message: str
 
-    def to_dict(self) -> dict[str, object]:
-        def arr(a: FloatArray | None) -> list[list[float]] | None:
-            return None if a is None else a.tolist()
-
-        return {
-            "valid": self.valid,
-            "square": self.square,
-            "velocity_per_hand_velocity": arr(self.velocity_per_hand_velocity),
-            "velocity_per_joint_velocity": arr(self.velocity_per_joint_velocity),
-            "force_per_external_wrench": arr(self.force_per_external_wrench),
-            "message": self.message,
-        }
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "status", ValidityStatus.VALID if self.valid else ValidityStatus.NOT_APPLICABLE)
 
 
 def motion_sensitivity(grasp: Grasp, motion: MotionResult) -> Sensitivity:

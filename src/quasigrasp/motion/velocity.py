@@ -4,7 +4,7 @@ force formulation (15), (5), (6); stability by Theorems 2 and 4, indeterminacy b
     velocity formulation    min  -g_ext^T q_dot   s.t.  W_n^T q_dot >= J_n theta_dot   (13), (3')
     force formulation       max  theta_dot^T J_n^T c_n  s.t.  W_n c_n = -g_ext, c_n >= 0
 
-The optimal duals of (3') are the wrench intensities c_n. The status (SPEC.md):
+The optimal duals of (3') are the wrench intensities c_n. The status:
 
 * ``infeasible``: (3') has no solution: the hand's motion would crush the object;
 * ``unstable``: (13) is unbounded, i.e. the force formulation is infeasible (Theorem 4);
@@ -21,7 +21,6 @@ is nonempty). The answer therefore does not depend on the order of the contacts.
 
 from __future__ import annotations
 
-import enum
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -31,6 +30,7 @@ from ..core import motion as core
 from ..core.jit import interpreted, resolve_engine, run_core
 from ..grasp import Grasp, NormalizedGrasp, as_grasp
 from ..lp import LinearProgram
+from ..results import MotionStatus, Result, json_meta
 from ..validation import GraspInputError
 
 __all__ = ["MotionResult", "MotionStatus", "predict_motion", "velocity_formulation_lp"]
@@ -38,48 +38,45 @@ __all__ = ["MotionResult", "MotionStatus", "predict_motion", "velocity_formulati
 FloatArray = NDArray[np.float64]
 
 
-class MotionStatus(enum.StrEnum):
-    """Outcome of motion prediction (SPEC.md)."""
-
-    FIRST_ORDER_STABLE = "first_order_stable"
-    INDETERMINATE = "indeterminate"
-    UNSTABLE = "unstable"
-    INFEASIBLE = "infeasible"
+def _directions_as_rows(free: FloatArray) -> list[list[float]]:
+    return free.T.tolist()
 
 
 @dataclass(frozen=True)
-class MotionResult:
+class MotionResult(Result):
     """What the velocity and force formulations say of a grasp (physical units).
 
     ``object_velocity`` q_dot (for ``indeterminate``: the optimal q_dot of least kinetic
-    energy, or least Euclidean norm, as ``tie_break`` says); ``contact_forces`` the wrench
-    intensities c_n (optimal duals); ``contact_modes`` "maintained"/"breaking" per contact at
-    that q_dot; ``power`` the potential-energy rate ``-g_ext^T q_dot`` and ``hand_power``
-    ``theta_dot^T J_n^T c_n`` with ``power_residual`` their difference (duality theorem).
-    ``active_contacts`` the contacts with positive intensity; ``free_directions`` a basis of
-    the null space of W_ac^T (eq 43): the directions along which q_dot is free, subject to
-    (44) for the inactive contacts. ``unstable_twist`` (unstable) a kinematically feasible
-    twist that lowers the potential energy; ``crushing_intensities`` (infeasible) c >= 0
-    with W_n c = 0 and (J_n theta_dot)^T c > 0, the Farkas certificate of infeasibility.
+    energy, or least Euclidean norm, as ``velocity_tie_break`` says); ``contact_forces`` the
+    wrench intensities c_n (optimal duals); ``contact_modes`` "maintained"/"breaking" per
+    contact at that q_dot; ``power`` the potential-energy rate ``-g_ext^T q_dot`` and
+    ``hand_power`` ``theta_dot^T J_n^T c_n`` with ``power_residual`` their difference (duality
+    theorem). ``active_contacts`` the contacts with positive intensity; ``free_directions`` a
+    basis (columns; rows in JSON) of the null space of W_ac^T (eq 43): the directions along
+    which q_dot is free, subject to (44) for the inactive contacts;
+    ``active_contacts_independent`` Corollary 5.3's premise. ``unstable_twist`` (unstable) a
+    kinematically feasible twist that lowers the potential energy; ``crushing_intensities``
+    (infeasible) c >= 0 with W_n c = 0 and (J_n theta_dot)^T c > 0, the Farkas certificate of
+    infeasibility.
     """
 
     status: MotionStatus
     object_velocity: FloatArray | None
     contact_forces: FloatArray | None
     contact_modes: tuple[str, ...] | None
-    tie_break: str | None = None
+    velocity_tie_break: str | None = None
     power: float | None = None
     hand_power: float | None = None
     power_residual: float | None = None
     active_contacts: tuple[int, ...] = ()
     tight_contacts: tuple[int, ...] = ()
-    free_directions: FloatArray | None = None
+    free_directions: FloatArray | None = field(default=None, metadata=json_meta(encode=_directions_as_rows))
     free_dimension: int | None = None
     corollary_5_2: bool | None = None
-    active_independent: bool | None = None
+    active_contacts_independent: bool | None = None
     unstable_twist: FloatArray | None = None
     crushing_intensities: FloatArray | None = None
-    lp_velocity: FloatArray | None = field(default=None, repr=False)
+    lp_velocity: FloatArray | None = field(default=None, repr=False, metadata=json_meta(json=False))
     message: str = ""
 
     @property
@@ -90,30 +87,6 @@ class MotionResult:
         if self.status is MotionStatus.UNSTABLE:
             return False
         return None
-
-    def to_dict(self) -> dict[str, object]:
-        def arr(a: FloatArray | None) -> list[float] | None:
-            return None if a is None else np.asarray(a).tolist()
-
-        return {
-            "status": self.status.value,
-            "object_velocity": arr(self.object_velocity),
-            "contact_forces": arr(self.contact_forces),
-            "contact_modes": None if self.contact_modes is None else list(self.contact_modes),
-            "velocity_tie_break": self.tie_break,
-            "power": self.power,
-            "hand_power": self.hand_power,
-            "power_residual": self.power_residual,
-            "active_contacts": list(self.active_contacts),
-            "tight_contacts": list(self.tight_contacts),
-            "free_directions": None if self.free_directions is None else self.free_directions.T.tolist(),
-            "free_dimension": self.free_dimension,
-            "corollary_5_2": self.corollary_5_2,
-            "active_contacts_independent": self.active_independent,
-            "unstable_twist": arr(self.unstable_twist),
-            "crushing_intensities": arr(self.crushing_intensities),
-            "message": self.message,
-        }
 
 
 def velocity_formulation_lp(w: FloatArray, g: FloatArray, b: FloatArray) -> LinearProgram:
@@ -142,19 +115,19 @@ def tie_break_factor(grasp: Grasp, ng: NormalizedGrasp, tie_break: str) -> tuple
     return np.ascontiguousarray(ng.velocity_scale * ng.twist_map), "least_norm"
 
 
-def run_core_motion(w: FloatArray, g: FloatArray, b: FloatArray, r_factor: FloatArray, tols: FloatArray,
-                    engine: str, extras: bool, tie_break_lp: bool) -> tuple[int, tuple[FloatArray, ...]]:
+def run_core_motion(grasp: Grasp, ng: NormalizedGrasp, r_factor: FloatArray, engine: str, extras: bool,
+                    tie_break_lp: bool) -> tuple[int, FloatArray, NDArray[np.bool_], NDArray[np.int64]]:
     """:func:`quasigrasp.core.motion.motion_single` on ``engine`` ("fast" or "highs"), HiGHS taking
-    over after numerical trouble of the compiled engine; ``(status, outputs)``."""
-    n_q, n_c = w.shape
-    fout = np.zeros(3 * n_q + n_q * n_q + 2 * n_c)
-    bout = np.zeros(2 * n_c, dtype=np.bool_)
-    info = np.zeros(core.INFO_SIZE, dtype=np.int64)
-    status = run_core(core.motion_single, engine, w, g, b, r_factor, tols, extras, tie_break_lp, fout, bout, info)
-    k = 2 * n_q + n_c
-    out = (fout[:n_q], fout[n_q:2 * n_q], fout[2 * n_q:k], bout[:n_c], bout[n_c:],
-           fout[k:k + n_q * n_q].reshape(n_q, n_q), info, fout[k + n_q * n_q:])
-    return int(status), out
+    over after numerical trouble of the compiled engine: ``(status, fout, bout, info)`` with the
+    packed physical outputs of :func:`quasigrasp.core.motion.motion_physical`."""
+    n_q, n_c = ng.wrench_matrix.shape
+    fout = np.empty(interpreted(core.packed_size)(n_q, n_c))
+    bout = np.empty(2 * n_c, dtype=np.bool_)
+    info = np.empty(core.INFO_SIZE, dtype=np.int64)
+    status = run_core(core.motion_single, engine, ng.wrench_matrix, ng.external_wrench, ng.hand_normal_velocity,
+                      r_factor, grasp.tolerances.as_array(), extras, tie_break_lp, ng.twist_map, ng.velocity_scale,
+                      ng.force_scale, grasp.external_wrench, grasp.hand_normal_velocity, fout, bout, info)
+    return int(status), fout, bout, info
 
 
 def predict_motion(grasp: Grasp, engine: str = "auto", tie_break: str = "auto") -> MotionResult:
@@ -187,28 +160,24 @@ def predict_motion(grasp: Grasp, engine: str = "auto", tie_break: str = "auto") 
     engine = resolve_engine(engine)
     grasp = as_grasp(grasp)
     ng = grasp.normalized()
-    w, g, b = ng.wrench_matrix, ng.external_wrench, ng.hand_normal_velocity
-    n_q = w.shape[0]
+    n_q, n_c = ng.wrench_matrix.shape
     r_factor, metric_name = tie_break_factor(grasp, ng, "norm" if tie_break == "lp" else tie_break)
-    code, out = run_core_motion(w, g, b, r_factor, grasp.tolerances.as_array(), engine, True, tie_break == "lp")
-    x_rep, x_lp, c, maint, active, free, info_arr, cert = out
+    code, fout, bout, info_arr = run_core_motion(grasp, ng, r_factor, engine, True, tie_break == "lp")
     info = info_arr.tolist()
+    k = 2 * n_q + n_c  # fout: q_dot, q_lp, forces | free (n_q x n_q) | falling twist, crushing | 3 powers
+    tail = k + n_q * n_q
     if code == core.NUMERICAL_TROUBLE:
         raise RuntimeError("motion: the LP engines met numerical trouble on this grasp")
     if code == core.INFEASIBLE_MOTION:
         return MotionResult(
             MotionStatus.INFEASIBLE, None, None, None,
-            crushing_intensities=cert[n_q:].copy() if info[core.INFO_CERTIFICATE] else None,
+            crushing_intensities=fout[tail + n_q: tail + n_q + n_c] if info[core.INFO_CERTIFICATE] else None,
             message="the hand's motion violates (3'): it would crush the object",
         )
     if code == core.UNSTABLE:
-        twist = None
-        if info[core.INFO_CERTIFICATE]:
-            twist = ng.twist_direction_to_physical(cert[:n_q])
-            twist = twist / np.linalg.norm(twist)
         return MotionResult(
             MotionStatus.UNSTABLE, None, None, None,
-            unstable_twist=twist,
+            unstable_twist=fout[tail: tail + n_q] if info[core.INFO_CERTIFICATE] else None,
             message="the velocity formulation is unbounded (no equilibrium): unstable (Theorem 4)",
         )
     unique = code == core.FIRST_ORDER_STABLE
@@ -218,32 +187,25 @@ def predict_motion(grasp: Grasp, engine: str = "auto", tie_break: str = "auto") 
         used = metric_name
     else:
         used = "lp"
-    q_dot = ng.twist_to_physical(x_rep) + 0.0  # no negative zeros
-    forces = ng.intensity_to_physical(c) + 0.0
-    power = float(-grasp.external_wrench @ q_dot)
-    hand_power = float(grasp.hand_normal_velocity @ forces)
     k_free = int(info[core.INFO_FREE_DIMENSION])
-    free_phys = None
-    if k_free:
-        free_phys = ng.twist_direction_to_physical(free[:, :k_free])
-        free_phys = free_phys / np.linalg.norm(free_phys, axis=0)
-    kept = maint.tolist()
+    kept = bout[:n_c].tolist()
+    power, hand_power, residual = fout[-3:].tolist()
     return MotionResult(
         MotionStatus.FIRST_ORDER_STABLE if unique else MotionStatus.INDETERMINATE,
-        q_dot,
-        forces,
+        fout[:n_q],
+        fout[2 * n_q: k],
         tuple(["maintained" if t else "breaking" for t in kept]),
-        tie_break=used,
+        velocity_tie_break=used,
         power=power,
         hand_power=hand_power,
-        power_residual=float(core.power_residual(grasp.external_wrench, q_dot, grasp.hand_normal_velocity, forces)),
-        active_contacts=tuple([i for i, a in enumerate(active.tolist()) if a]),
+        power_residual=residual,
+        active_contacts=tuple([i for i, a in enumerate(bout[n_c:].tolist()) if a]),
         tight_contacts=tuple([i for i, t in enumerate(kept) if t]),
-        free_directions=free_phys,
+        free_directions=fout[k:tail].reshape(n_q, n_q)[:, :k_free] if k_free else None,
         free_dimension=k_free,
         corollary_5_2=bool(info[core.INFO_COROLLARY_5_2]),
-        active_independent=bool(info[core.INFO_INDEPENDENT]),
-        lp_velocity=ng.twist_to_physical(x_lp),
+        active_contacts_independent=bool(info[core.INFO_INDEPENDENT]),
+        lp_velocity=fout[n_q: 2 * n_q],
         message="" if unique else "first-order indeterminate velocity (Theorem 5): "
         "stability needs higher-order information",
     )

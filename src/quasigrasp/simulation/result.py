@@ -13,6 +13,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..motion import MotionStatus
+from ..results import Record, Result, SimulationOutcome
 
 __all__ = ["SimulationResult", "SimulationStep"]
 
@@ -20,7 +21,7 @@ FloatArray = NDArray[np.float64]
 
 
 @dataclass(frozen=True)
-class SimulationStep:
+class SimulationStep(Record):
     """The state at the start of one step and what the velocity formulation said of it.
 
     ``object_pose`` ``(x, y, theta)`` of the object frame in the world; ``joint_angles`` the
@@ -46,31 +47,13 @@ class SimulationStep:
     contact_bodies: tuple[str, ...] = ()
     resolution: str | None = None
 
-    def to_dict(self) -> dict[str, Any]:
-        def arr(a: FloatArray | None) -> list[Any] | None:
-            return None if a is None else np.asarray(a).tolist()
-
-        return {
-            "index": self.index,
-            "time": self.time,
-            "object_pose": arr(self.object_pose),
-            "joint_angles": arr(self.joint_angles),
-            "contact_points": arr(self.contact_points),
-            "contact_normals": arr(self.contact_normals),
-            "status": self.status.value,
-            "object_velocity": arr(self.object_velocity),
-            "contact_forces": arr(self.contact_forces),
-            "contact_modes": None if self.contact_modes is None else list(self.contact_modes),
-            "contact_bodies": list(self.contact_bodies),
-            "resolution": self.resolution,
-        }
-
 
 @dataclass(frozen=True)
-class SimulationResult:
+class SimulationResult(Result):
     """A whole run: the steps, why it stopped, and the indeterminacy counts.
 
-    ``outcome``: "completed" (end of the trajectory), "unstable" (Theorem 4: the object
+    ``outcome`` (and ``status``, the same as a :class:`~quasigrasp.results.SimulationOutcome`):
+    "completed" (end of the trajectory), "unstable" (Theorem 4: the object
     falls), "infeasible" (the hand would crush the object), "lost" (no contact left and
     gravity acting: the object falls free), "ejected" (wedged out between the contacts:
     the contact forces and the object's speed grow without bound, a step can no longer keep
@@ -82,10 +65,14 @@ class SimulationResult:
     steps: tuple[SimulationStep, ...]
     outcome: str
     message: str
+    status: SimulationOutcome = field(init=False)
     indeterminate_steps: int = 0
     resolved_steps: int = 0
     scene: Any = field(default=None, repr=False, compare=False)
     ambiguous_contacts: int = 0  # vertex-vertex contacts met, given the bisector of their normal cone
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "status", SimulationOutcome(self.outcome))
 
     @property
     def final_pose(self) -> FloatArray:
@@ -98,7 +85,8 @@ class SimulationResult:
         return counts
 
     def to_dict(self) -> dict[str, Any]:
-        return {
+        return {  # the summary keys (n_steps, status_counts, final_pose) beside the fields
+            "status": self.status.value,
             "outcome": self.outcome,
             "message": self.message,
             "n_steps": len(self.steps),
