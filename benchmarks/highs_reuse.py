@@ -2,7 +2,7 @@
 
 ``python benchmarks/highs_reuse.py [--grasps N] [--rounds R]``
 
-On N random 8-contact planar grasps (:func:`quasigrasp.experiment_draw.draw_grasps`), side by
+On N random 8-contact planar grasps (:func:`quasigrasp.reproduction.experiment_draw.draw_grasps`), side by
 side in one run (the two ways interleaved LP by LP, so that machine noise hits both alike):
 
 * the velocity formulation ``min -g^T x  s.t.  W^T x >= b,  x free`` (8 rows x 3 columns);
@@ -34,8 +34,8 @@ from concurrent.futures import ThreadPoolExecutor
 import highspy
 import numpy as np
 
-from quasigrasp.experiment_draw import draw_grasps
 from quasigrasp.lp.highs import solve_highs_arrays, solve_highs_costs
+from quasigrasp.reproduction.experiment_draw import draw_grasps
 
 Arrays = tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]
 

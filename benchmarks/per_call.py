@@ -2,7 +2,7 @@
 
     python benchmarks/per_call.py [--grasps 400] [--batch 10000]
 
-The grasps are the timing experiment's draw (:mod:`quasigrasp.experiment_draw`: random convex
+The grasps are the timing experiment's draw (:mod:`quasigrasp.reproduction.experiment_draw`: random convex
 polygons under gravity, the hand moving around a random twist), 8 contacts each for the
 per-call rows. Each call gets a grasp it has not seen (nothing cached), one core; the numbers
 are medians over the grasps in microseconds. "scipy loop" is what a user would write: W_n
@@ -30,7 +30,7 @@ from scipy.optimize import linprog
 
 import quasigrasp as qg
 from quasigrasp import batch_kernels as bk
-from quasigrasp.experiment_draw import draw_grasps
+from quasigrasp.reproduction.experiment_draw import draw_grasps
 
 
 def naive_scipy(points: np.ndarray, normals: np.ndarray, g: np.ndarray, b: np.ndarray) -> int:

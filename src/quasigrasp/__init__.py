@@ -23,8 +23,8 @@ from .closure import (
     form_closure,
     strong_force_closure,
 )
+from .files.grasp_file import load_grasp, save_grasp
 from .grasp import Grasp, Gravity
-from .io import load_grasp, save_grasp
 from .motion import MotionResult, MotionStatus, predict_motion
 from .tolerances import DEFAULT_TOLERANCES, Tolerances
 from .validation import GraspInputError
@@ -61,7 +61,7 @@ def analyze(grasp: Grasp, **kwargs: Any) -> Any:
 
 
 def classical_motion(grasp: Grasp, **kwargs: Any) -> Any:
-    """The classical approach: all 2^n_c contact-mode combinations (see quasigrasp.classical)."""
-    from .classical import classical_motion as _classical
+    """The classical approach: all 2^n_c contact-mode combinations (see quasigrasp.motion.classical)."""
+    from .motion.classical import classical_motion as _classical
 
     return _classical(grasp, **kwargs)

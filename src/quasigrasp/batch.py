@@ -1,5 +1,9 @@
 """Batch analysis: many grasps in one call, a bad record never losing the good ones.
 
+Batch files are read by :mod:`quasigrasp.files.batch_records` (a record that does not parse
+is a :class:`~quasigrasp.validation.GraspInputError` in its place, reported here as an error
+record).
+
 ``analyze_records(records)`` takes parsed grasp dictionaries (the grasp-file form) and
 yields one result dictionary per record, in order: ``{"index": i, "ok": true, ...analysis}``
 or ``{"index": i, "ok": false, "error": "field: problem"}``.
@@ -12,46 +16,18 @@ or ``{"index": i, "ok": false, "error": "field: problem"}``.
 
 from __future__ import annotations
 
-import json
 from collections.abc import Iterable, Iterator
-from typing import Any, TextIO
+from typing import Any
 
 import numpy as np
 
+from . import batch_kernels as bk
 from .analysis import analyze
-from .io import grasp_from_dict
+from .files.grasp_file import grasp_from_dict
+from .motion import predict_motion
 from .validation import GraspInputError
 
-__all__ = ["analyze_records", "analyze_records_fast", "read_json_lines"]
-
-
-def read_json_lines(stream: TextIO | Iterable[str | bytes]) -> Iterator[tuple[int, Any]]:
-    """(line number, parsed object or GraspInputError) for each non-blank line; a line that
-    cannot be decoded or parsed (bad UTF-8, malformed, nested too deeply, a 5000-digit number)
-    becomes a GraspInputError of its own and the next lines are still read."""
-    for lineno, raw in enumerate(stream, start=1):
-        try:
-            line = raw.decode("utf-8") if isinstance(raw, bytes) else raw
-        except UnicodeDecodeError:
-            yield lineno, GraspInputError("line", f"{lineno}: not valid UTF-8")
-            continue
-        text = line.strip()
-        if not text:
-            continue
-        try:
-            yield lineno, json.loads(text, parse_constant=_reject)
-        except GraspInputError as exc:
-            yield lineno, exc
-        except json.JSONDecodeError as exc:
-            yield lineno, GraspInputError("line", f"{lineno}: malformed JSON at column {exc.colno}: {exc.msg}")
-        except RecursionError:
-            yield lineno, GraspInputError("line", f"{lineno}: nested too deeply")
-        except ValueError as exc:  # e.g. an integer of more than 4300 digits
-            yield lineno, GraspInputError("line", f"{lineno}: {exc}")
-
-
-def _reject(name: str) -> float:
-    raise GraspInputError("line", f"non-finite number {name} is not allowed")
+__all__ = ["analyze_records", "analyze_records_fast"]
 
 
 def analyze_records(records: Iterable[Any], engine: str = "highs", sections: tuple[str, ...] = ()) -> Iterator[dict]:
@@ -79,7 +55,7 @@ def analyze_records(records: Iterable[Any], engine: str = "highs", sections: tup
 
 
 def analyze_records_fast(records: Iterable[Any], sections: tuple[str, ...] = ()) -> list[dict]:
-    """The SPEC's core keys for every record, through the compiled batch kernels.
+    """The core keys (closure and motion) for every record, through the compiled batch kernels.
 
     Records are parsed (bad ones become ``ok: false`` records), grouped by shape (n_q, n_c)
     and analysed one group per call of :func:`~quasigrasp.batch_kernels.predict_motion_batch`,
@@ -128,9 +104,6 @@ def analyze_records_fast(records: Iterable[Any], sections: tuple[str, ...] = ())
 
 def _fast_group(items: list[tuple[int, Any]], sections: tuple[str, ...], out: list[dict | None]) -> None:
     """One shape group of :func:`analyze_records_fast`, written into ``out``."""
-    from . import batch_kernels as bk
-    from .motion import predict_motion
-
     grasps = [g for _, g in items]
     arrays = [g.centered_arrays() for g in grasps]  # moments about each grasp's centre
     w = np.stack([a[0] for a in arrays])

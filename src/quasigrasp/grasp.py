@@ -31,12 +31,13 @@ from numpy.typing import NDArray
 
 from . import validation
 from .core import linalg as core_linalg
-from .core.jit import interpreted
-from .normalization import drop_roundoff, normalize_arrays
+from .core import scaling as core_scaling
+from .core.jit import interpreted, is_active
+from .normalization import drop_roundoff
 from .tolerances import DEFAULT_TOLERANCES, Tolerances
 from .validation import GraspInputError, as_matrix, as_positive_number, as_vector
 
-__all__ = ["Grasp", "Gravity", "NormalizedGrasp", "as_grasp", "null_space", "numerical_rank"]
+__all__ = ["Grasp", "Gravity", "NormalizedGrasp", "as_grasp", "null_space", "numerical_rank", "register_dict_form"]
 
 FloatArray = NDArray[np.float64]
 
@@ -63,15 +64,16 @@ def null_space(matrix: FloatArray, rtol: float = DEFAULT_TOLERANCES.rank) -> Flo
 
 def wrench_shift(d: FloatArray) -> FloatArray:
     """S with ``S w`` the wrench ``w`` (about a point r) taken about ``r + d``: the moment
-    becomes ``m - d x f``; a twist about ``r + d`` maps back to one about r by ``S^T``.
+    becomes ``m - d x f``; a twist about ``r + d`` maps back to one about r by ``S^T``
+    (:func:`quasigrasp.core.scaling.wrench_shift_into`).
 
     >>> wrench_shift(np.array([1.0, 0.0])) @ np.array([0.0, 1.0, 0.0])
     array([ 0.,  1., -1.])
     """
-    if d.shape[0] == 2:
-        return np.array([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [d[1], -d[0], 1.0]])
-    cross = np.array([[0.0, -d[2], d[1]], [d[2], 0.0, -d[0]], [-d[1], d[0], 0.0]])
-    return np.block([[np.eye(3), np.zeros((3, 3))], [-cross, np.eye(3)]])
+    d = np.asarray(d, dtype=np.float64)
+    s = np.empty((3, 3) if d.shape[0] == 2 else (6, 6))
+    interpreted(core_scaling.wrench_shift_into)(d, s)
+    return s
 
 
 def clean_roundoff(values: FloatArray, magnitudes: FloatArray, rtol: float = 1e-12) -> FloatArray:
@@ -120,7 +122,7 @@ class Gravity:
 
     ``inertia`` is the rotational inertia about the centre of mass (a number for planar
     grasps, a 3x3 matrix for spatial ones); with it the object's kinetic energy is known and
-    indeterminate velocities are resolved by least kinetic energy (SPEC.md).
+    indeterminate velocities are resolved by least kinetic energy.
 
     >>> Gravity(2.0, [0, 0], [0, -9.81]).force
     array([  0.  , -19.62])
@@ -471,16 +473,13 @@ class Grasp:
 
     @classmethod
     def from_dict(cls, data: Any) -> Grasp:
-        """The grasp-file form of SPEC.md (see :mod:`quasigrasp.io`)."""
-        from .io import grasp_from_dict
-
-        return grasp_from_dict(data)
+        """The grasp-file form (the README's "Grasp files"), read by the parser that
+        :mod:`quasigrasp.files.grasp_file` registers (:func:`register_dict_form`)."""
+        return _dict_form()[0](data)
 
     def to_dict(self) -> dict[str, Any]:
         """The grasp-file form; ``Grasp.from_dict(g.to_dict())`` gives ``g`` back."""
-        from .io import grasp_to_dict
-
-        return grasp_to_dict(self)
+        return _dict_form()[1](self)
 
     # ------------------------------------------------------------------ derived quantities
     @property
@@ -525,18 +524,32 @@ class Grasp:
         return self.gravity.mass_matrix(ref)
 
     def normalized(self) -> NormalizedGrasp:
-        """The dimensionless problem of :mod:`quasigrasp.tolerances` (cached), by
-        :func:`quasigrasp.normalization.normalize_arrays` on the moments about the centre."""
+        """The dimensionless problem of :mod:`quasigrasp.tolerances` (cached): moments about the
+        contacts' centroid, by :func:`quasigrasp.core.scaling.normalize_contacts` (matrix form:
+        :func:`quasigrasp.core.scaling.scale_problem`), compiled once the core is."""
         cached = self.__dict__.get("_normalized")
         if cached is not None:
             return cached
-        w, g, b, length, shift = self.centered_arrays()
-        n = normalize_arrays(w, g, b, length_scale=length)
-        row_scale = n.row_scale[0]
-        center = None if self.points is None else self._center()
-        result = NormalizedGrasp(n.wrench_matrix[0], n.external_wrench[0], n.hand_normal_velocity[0],
-                                 float(n.length_scale[0]), float(n.force_scale[0]), float(n.velocity_scale[0]),
-                                 row_scale, shift.T * row_scale, center)
+        n_q, n_c = self.wrench_matrix.shape
+        w = np.ascontiguousarray(self.wrench_matrix)
+        wn, gn, bn, rows = np.empty((n_q, n_c)), np.empty(n_q), np.empty(n_c), np.empty(n_q)
+        no_length = self.tolerances.no_length
+        compiled = is_active()
+        if self.points is None:
+            run = core_scaling.scale_problem if compiled else interpreted(core_scaling.scale_problem)
+            length, force, vel = run(w, self.external_wrench, self.hand_normal_velocity, 0.0, no_length, wn, gn, bn,
+                                     rows)
+            twist_map, center = np.diag(rows), None
+        else:
+            run = core_scaling.normalize_contacts if compiled else interpreted(core_scaling.normalize_contacts)
+            dim = self.points.shape[1]
+            ref = np.zeros(dim) if self.reference_point is None else self.reference_point
+            com = np.zeros(0) if self.gravity is None else self.gravity.center_of_mass
+            twist_map, center = np.empty((n_q, n_q)), np.empty(dim)
+            length, force, vel = run(w, self.external_wrench, self.hand_normal_velocity,
+                                     np.ascontiguousarray(self.points), ref, com, no_length, wn, gn, bn, rows,
+                                     twist_map, center)
+        result = NormalizedGrasp(wn, gn, bn, length, force, vel, rows, twist_map, center)
         object.__setattr__(self, "_normalized", result)
         return result
 
@@ -548,38 +561,12 @@ class Grasp:
         """
         if self.points is None:
             return self.wrench_matrix, self.external_wrench, self.hand_normal_velocity, None, np.eye(self.n_q)
-        center = self._center()
-        ref = self.reference_point
-        shift = wrench_shift(center if ref is None else center - ref)
+        ng = self.normalized()
+        assert ng.center is not None
+        ref = np.zeros(self.dimension) if self.reference_point is None else self.reference_point
+        shift = wrench_shift(ng.center - ref)
         return shift @ self.wrench_matrix, shift @ self.external_wrench, self.hand_normal_velocity, \
-            self._length_scale(), shift
-
-    def _center(self) -> FloatArray:
-        """The contacts' centroid, about which the normalised moments are taken (cached)."""
-        c = self.__dict__.get("_centroid")
-        if c is None:
-            assert self.points is not None
-            c = self.points.sum(axis=0) / self.points.shape[0]
-            object.__setattr__(self, "_centroid", c)
-        return c
-
-    def _length_scale(self) -> float | None:
-        """The characteristic length L of a grasp given by contact points (None in matrix
-        form, whose L :func:`quasigrasp.normalization.normalize_arrays` derives from W).
-
-        The largest distance of a contact (or the centre of mass) from the contacts' centroid,
-        about which the normalised moments are taken (:meth:`normalized`), so that moments that
-        are pure roundoff (normals through one point) stay negligible; 1 when every contact is
-        at one point.
-        """
-        if self.points is None:
-            return None
-        center = self._center()
-        rel = self.points - center
-        length = math.sqrt(float((rel * rel).sum(axis=1).max()))
-        if self.gravity is not None:
-            length = max(length, math.dist(self.gravity.center_of_mass.tolist(), center.tolist()))
-        return length if length > 0.0 else 1.0
+            ng.length_scale, shift
 
     def with_changes(self, **changes: Any) -> Grasp:
         """A copy with some matrices replaced (e.g. another external wrench)."""
@@ -619,6 +606,23 @@ class Grasp:
             normal_jacobian=nj,
             hand=None,
         )
+
+
+_DICT_FORM: list[tuple[Any, Any]] = []
+
+
+def register_dict_form(from_dict: Any, to_dict: Any) -> None:
+    """Set the parser and writer of the grasp-file form behind :meth:`Grasp.from_dict` and
+    :meth:`Grasp.to_dict`; :mod:`quasigrasp.files.grasp_file` does it when imported (so the model
+    does not import the file layer above it)."""
+    _DICT_FORM[:] = [(from_dict, to_dict)]
+
+
+def _dict_form() -> tuple[Any, Any]:
+    # importing quasigrasp (which any import of quasigrasp.grasp does first) imports the file layer
+    if not _DICT_FORM:  # pragma: no cover
+        raise RuntimeError("the grasp-file form is not registered (quasigrasp.files.grasp_file)")
+    return _DICT_FORM[0]
 
 
 def as_grasp(value: Any, field: str = "grasp") -> Grasp:

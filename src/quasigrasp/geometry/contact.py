@@ -2,7 +2,7 @@
 
 A :class:`Contact` is one point of contact between the object and something pushing on it
 (a fingertip, a link, the palm, another polygon). Its ``normal`` follows the package
-convention (SPEC.md): a unit vector pointing INTO the object, the direction of the contact
+convention (README, "Grasp files"): a unit vector pointing INTO the object, the direction of the contact
 force on the object; the point lies on the object's surface, in world coordinates.
 
 ``gap`` is the signed distance between the two bodies along the normal: positive when they

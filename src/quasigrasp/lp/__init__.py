@@ -32,7 +32,9 @@ def solve(problem: LinearProgram, engine: str = "highs") -> LPSolution:
 
         return solve_highs(problem)
     if engine not in _ENGINES and engine == "fast":
-        from . import fast  # noqa: F401  (registers itself)
+        from .fast import solve_fast
+
+        register_engine("fast", solve_fast)
     try:
         func = _ENGINES[engine]
     except KeyError:

@@ -237,12 +237,3 @@ def warm_up() -> None:
     _run_one(p, DEFAULT_BLAND_AFTER)
     solve_fast_batch(p.c[None], p.A[None], p.row_lower, p.row_upper, p.col_lower,
                      p.col_upper, fallback=False)
-
-
-def _register() -> None:
-    from . import register_engine
-
-    register_engine("fast", solve_fast)
-
-
-_register()

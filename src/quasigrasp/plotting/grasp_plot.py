@@ -509,7 +509,7 @@ def plot_grasp(
     ``title``: prefix of the title, which always names the status.
     With ``motion=None`` no motion is drawn and the arrows are unit normals.
 
-    >>> from quasigrasp.paper import figure_five
+    >>> from quasigrasp.reproduction.paper import figure_five
     >>> from quasigrasp import predict_motion
     >>> g = figure_five(0.0)
     >>> data = plot_grasp(g, predict_motion(g))

@@ -1,27 +1,24 @@
-"""Quasi-static manipulation of a planar convex polygon by a planar hand."""
+"""Quasi-static manipulation of a planar convex polygon by a planar hand.
+
+* :mod:`.scene` - the scene model (:class:`Scene`); scene files are read and written by
+  :mod:`quasigrasp.files.scene_file`;
+* :mod:`.simulate` - the time stepping (:func:`simulate`);
+* :mod:`.result` - :class:`SimulationResult`, :class:`SimulationStep`.
+
+The second-order check of indeterminate steps is :mod:`quasigrasp.motion.second_order`, the
+contact kinematics :mod:`quasigrasp.hand.kinematics`, the paper's study on random polygons
+:mod:`quasigrasp.reproduction.study`.
+"""
 
 from .result import SimulationResult, SimulationStep
-from .scene import Scene, load_scene, polygon_inertia, save_scene, scene_from_dict, scene_to_dict
+from .scene import Scene, polygon_inertia
 from .simulate import integrate_twist, simulate
-from .stability import ContactState, HigherOrderResult, resolve_indeterminate
-from .study import StudyResult, random_scene, run_study, study_summary
 
 __all__ = [
-    "ContactState",
-    "HigherOrderResult",
     "Scene",
     "SimulationResult",
     "SimulationStep",
-    "StudyResult",
     "integrate_twist",
-    "load_scene",
     "polygon_inertia",
-    "random_scene",
-    "resolve_indeterminate",
-    "run_study",
-    "save_scene",
-    "scene_from_dict",
-    "scene_to_dict",
     "simulate",
-    "study_summary",
 ]

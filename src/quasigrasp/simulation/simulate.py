@@ -10,7 +10,7 @@ Each step, at time t with the object at pose q and the hand at theta(t):
    (13), (3') with :func:`~quasigrasp.predict_motion`;
 3. stop on ``unstable`` (Theorem 4: the object falls) or ``infeasible`` (the hand would crush
    it); an ``indeterminate`` step (Theorem 5) uses the least-kinetic-energy optimal twist and
-   is settled, when possible, by :func:`~quasigrasp.simulation.stability.resolve_indeterminate`;
+   is settled, when possible, by :func:`~quasigrasp.motion.second_order.resolve_indeterminate`;
    by default a ``higher_order_unstable`` verdict stops the run as ``unstable`` (the object
    leaves the equilibrium along a free direction, which a quasi-static model cannot follow);
 4. advance: the joints to theta(t + dt) exactly, the object by its twist held for dt (a
@@ -25,7 +25,7 @@ Each step, at time t with the object at pose q and the hand at theta(t):
 Contacts break (the gap opens) and form (a feature comes within the tolerance) through the
 geometry alone. The step never crosses a trajectory waypoint, so theta_dot is constant on it.
 
->>> from quasigrasp.simulation.scene import scene_from_dict
+>>> from quasigrasp.files.scene_file import scene_from_dict
 >>> box = {"vertices": [[-0.5, 0], [0.5, 0], [0.5, 1], [-0.5, 1]], "mass": 1.0}
 >>> tilted = {"object": box, "gravity": [-3.0, -9.0],
 ...           "hand": {"palm": {"segment": [[-3, 0], [3, 0]]}},
@@ -47,12 +47,12 @@ from ..geometry.polygon import rotation_2d
 from ..grasp import Gravity
 from ..hand.chain import PlanarHand
 from ..hand.contacts import HandContact, find_contacts, grasp_from_contacts
+from ..hand.kinematics import GapFunction, gap_functions, integrate_twist, penetration_depth, project_pose
 from ..motion import MotionResult, MotionStatus, predict_motion
+from ..motion.second_order import ContactState, resolve_indeterminate
 from ..validation import GraspInputError
-from ._kinematics import GapFunction, gap_functions, integrate_twist, penetration_depth, project_pose
 from .result import SimulationResult, SimulationStep
 from .scene import Scene
-from .stability import ContactState, resolve_indeterminate
 
 __all__ = ["integrate_twist", "resolve_ambiguous", "simulate"]
 

@@ -29,7 +29,7 @@ columns and NNLS otherwise. The checks are batched with numpy over all combinati
 size; a combination that fails the cheaper test is not given the dearer one, but every
 combination is tested.
 
-Status, in the vocabulary of :class:`quasigrasp.motion.MotionStatus` (SPEC.md):
+Status, in the vocabulary of :class:`quasigrasp.motion.MotionStatus`:
 
 * ``infeasible``: no combination is kinematically consistent (``W_n^T q_dot >= b`` is empty;
   decided on the combinations with ``rank W_M = rank W_n``, since a nonempty polyhedron has
@@ -61,17 +61,17 @@ import functools
 import itertools
 import math
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 from scipy.optimize import nnls
 
-from .grasp import Grasp, as_grasp, null_space, numerical_rank
-from .lp import LinearProgram, LPStatus, solve
-from .motion.velocity import MotionStatus
-from .tolerances import DEFAULT_TOLERANCES, Tolerances
-from .validation import GraspInputError
+from ..grasp import Grasp, as_grasp, null_space, numerical_rank
+from ..lp import LinearProgram, LPStatus, solve
+from ..results import Record, Result
+from ..tolerances import DEFAULT_TOLERANCES, Tolerances
+from ..validation import GraspInputError
+from .velocity import MotionStatus
 
 __all__ = [
     "STATUS_CODES",
@@ -96,7 +96,7 @@ _VARIANTS = ("all", "square")
 
 
 @dataclass(frozen=True)
-class ClassicalSolution:
+class ClassicalSolution(Record):
     """One consistent contact-mode combination (physical units).
 
     ``contact_modes`` "maintained"/"breaking" per contact (the hypothesis of the
@@ -113,18 +113,9 @@ class ClassicalSolution:
     velocity_unique: bool
     forces_unique: bool = True
 
-    def to_dict(self) -> dict[str, Any]:
-        return {
-            "contact_modes": list(self.contact_modes),
-            "object_velocity": np.asarray(self.object_velocity).tolist(),
-            "contact_forces": np.asarray(self.contact_forces).tolist(),
-            "velocity_unique": self.velocity_unique,
-            "forces_unique": self.forces_unique,
-        }
-
 
 @dataclass(frozen=True)
-class ClassicalResult:
+class ClassicalResult(Result):
     """What the classical enumeration finds: the status and every consistent combination.
 
     ``combinations_checked`` is 2^n_c for variant "all", C(n_c, n_q) for "square".
@@ -143,16 +134,6 @@ class ClassicalResult:
     def object_velocity(self) -> FloatArray | None:
         """q_dot when exactly one solution was found, else None."""
         return self.solutions[0].object_velocity if len(self.solutions) == 1 else None
-
-    def to_dict(self) -> dict[str, Any]:
-        return {
-            "status": self.status.value,
-            "variant": self.variant,
-            "complete": self.complete,
-            "combinations_checked": self.combinations_checked,
-            "solutions": [s.to_dict() for s in self.solutions],
-            "message": self.message,
-        }
 
 
 @dataclass(frozen=True)

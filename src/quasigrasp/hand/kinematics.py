@@ -20,8 +20,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..geometry.polygon import ConvexPolygon, rotation_2d
-from ..hand.chain import PlanarHand
-from ..hand.contacts import HandContact, _link_vertex_contacts
+from .chain import PlanarHand
+from .contacts import HandContact, _link_vertex_contacts
 
 FloatArray = NDArray[np.float64]
 GapFunction = Callable[[FloatArray, Any, Any], float]

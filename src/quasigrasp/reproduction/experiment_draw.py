@@ -31,8 +31,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from .geometry.polygon import random_convex_polygon
-from .grasp import Grasp, Gravity, unit_wrenches
+from ..geometry.polygon import random_convex_polygon
+from ..grasp import Grasp, Gravity, unit_wrenches
 
 __all__ = ["GraspDraw", "draw_grasps"]
 

@@ -6,8 +6,8 @@ import json
 
 import click
 
-from ..experiment import format_table, run_experiment, write_plot
-from ..validation import writable_output_path
+from ...reproduction.experiment import format_table, run_experiment, write_plot
+from ...validation import writable_output_path
 
 __all__ = ["bench"]
 
@@ -23,7 +23,7 @@ __all__ = ["bench"]
               help="Also write the numbers as JSON.")
 def bench(quick: bool, per_nc: int | None, seed: int, plot_path: str, json_path: str | None) -> None:
     """Time predict_motion (exact status) against the classical approach and scipy on random
-    planar grasps with 3 to 18 contacts (see quasigrasp.experiment_draw for the draw)."""
+    planar grasps with 3 to 18 contacts (see quasigrasp.reproduction.experiment_draw for the draw)."""
     writable_output_path(plot_path, "--plot", (".png",))
     if json_path:
         writable_output_path(json_path, "--json", (".json",))

@@ -11,8 +11,8 @@ from __future__ import annotations
 
 import click
 
-from ..io import load_grasp
-from ..validation import GraspInputError
+from ...files.grasp_file import load_grasp
+from ...validation import GraspInputError
 
 __all__ = ["describe", "plot"]
 
@@ -62,13 +62,13 @@ def describe(data: object, path: str) -> str:
               help="LP engine.")
 def plot(grasp_file: str, output: str, no_motion: bool, title: str | None, dpi: int, engine: str) -> None:
     """Draw the grasp in GRASP: contacts, force-scaled normals, gravity and the predicted motion."""
-    from ..plotting.grasp_plot import check_image_path, save_grasp_plot
+    from ...plotting.grasp_plot import check_image_path, save_grasp_plot
 
     check_image_path(output, "-o")  # before the (slower) analysis
     grasp = load_grasp(grasp_file)
     motion = None
     if not no_motion:
-        from ..motion import predict_motion
+        from ...motion import predict_motion
 
         motion = predict_motion(grasp, engine=engine)
     try:

@@ -2,16 +2,17 @@
 
 from __future__ import annotations
 
-import importlib
-import importlib.util
 import math
 
 import click
 
-from ..motion import predict_motion
-from ..motion.forces import force_indeterminacy
-from ..paper import figure_five, figure_four, table_one, table_two
-from ..report import fmt, fmt_vec, table
+from ...motion import predict_motion
+from ...motion.forces import force_indeterminacy
+from ...motion.second_order import resolve_indeterminate
+from ...report import fmt, fmt_vec, table
+from ...reproduction.experiment import experiment_summary
+from ...reproduction.paper import figure_five, figure_four, table_one, table_two
+from ...reproduction.study import study_summary
 
 __all__ = ["paper", "paper_report"]
 
@@ -47,7 +48,7 @@ def _situation(title: str, grasp_text: str, grasp, higher_order: bool = False) -
     fa = force_indeterminacy(grasp, m)
     rows = [["status", m.status.value]]
     if m.object_velocity is not None:
-        rows += [["q_dot (" + str(m.tie_break) + ")", fmt_vec(m.object_velocity)],
+        rows += [["q_dot (" + str(m.velocity_tie_break) + ")", fmt_vec(m.object_velocity)],
                  ["contact forces c_n", fmt_vec(m.contact_forces)],
                  ["active contacts", str(list(m.active_contacts))],
                  ["free directions (eq 43)", "-" if m.free_directions is None else
@@ -56,10 +57,8 @@ def _situation(title: str, grasp_text: str, grasp, higher_order: bool = False) -
                  ["Theorem 5 (indeterminate velocity)", m.status.value == "indeterminate"],
                  ["Corollary 5.2 (g_ext _|_ left null space of W_ac)", m.corollary_5_2],
                  ["Corollary 5.3 (active contacts independent => forces unique)",
-                  f"{fmt(m.active_independent)}; forces unique: {fmt(fa.unique)}"]]
+                  f"{fmt(m.active_contacts_independent)}; forces unique: {fmt(fa.unique)}"]]
         if higher_order and m.status.value == "indeterminate":
-            from ..simulation.stability import resolve_indeterminate
-
             ho = resolve_indeterminate(grasp, m, model="object_faces")
             rows.append(["second order (flat object faces on the contacts)",
                          f"{ho.resolution}; potential-energy Hessian eigenvalues {fmt_vec(ho.eigenvalues)}"])
@@ -79,21 +78,14 @@ def paper_report(quick: bool = True) -> str:
                             "COG at (0, 0.5), normals meet at (0, 1)", figure_five(0.0), higher_order=True))
     parts.append(_situation("Fig. 5 variant: centre of gravity beside the intersection",
                             "COG at (0.2, 0.5)", figure_five(0.2)))
-    optional = (("quasigrasp.experiment", "experiment_summary"), ("quasigrasp.simulation.study", "study_summary"))
-    for module, func in optional:
-        try:
-            found = importlib.util.find_spec(module) is not None
-        except ModuleNotFoundError:
-            found = False
-        if found:
-            mod = importlib.import_module(module)
-            parts.append(getattr(mod, func)(quick=quick))
+    parts.append(experiment_summary(quick=quick))
+    parts.append(study_summary(quick=quick))
     return "\n\n".join(parts)
 
 
 @click.command("paper")
 @click.option("--full", is_flag=True, help="Run the experiment and study at full size (slow).")
 def paper(full: bool) -> None:
-    """Reproduce Table I, Table II, Figs. 4-5 and (when available) the timing experiment and
-    the simulation study, each beside the paper's printed values."""
+    """Reproduce Table I, Table II, Figs. 4-5, the timing experiment and the simulation study,
+    each beside the paper's printed values."""
     click.echo(paper_report(quick=not full))

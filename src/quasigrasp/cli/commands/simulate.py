@@ -6,7 +6,7 @@ import json
 
 import click
 
-from ..validation import writable_output_path
+from ...validation import writable_output_path
 
 __all__ = ["simulate"]
 
@@ -29,8 +29,8 @@ def _vec(a: object) -> str:
 def simulate(scene_file: str, as_json: bool, steps: int | None, gif: str | None, table: bool) -> None:
     """Simulate SCENE (a scene JSON file, see docs/scenes.md) and print the outcome: why it
     stopped, the steps, the indeterminate counts and the final pose (or --json)."""
-    from ..simulation.scene import load_scene
-    from ..simulation.simulate import simulate as run
+    from ...files.scene_file import load_scene
+    from ...simulation.simulate import simulate as run
 
     if gif is not None:
         writable_output_path(gif, "--gif", (".gif",))
@@ -38,7 +38,7 @@ def simulate(scene_file: str, as_json: bool, steps: int | None, gif: str | None,
     result = run(scene, steps=steps)
     if gif is not None:
         try:
-            from ..plotting.animate import write_gif
+            from ...plotting.animate import write_gif
         except ImportError:
             raise click.ClickException("--gif: plotting is not available") from None
         write_gif(result, scene, gif)

@@ -1,4 +1,4 @@
-"""``quasigrasp analyze FILE``: a readable report, or SPEC.md's JSON object with --json."""
+"""``quasigrasp analyze FILE``: a readable report, or one JSON object with --json."""
 
 from __future__ import annotations
 
@@ -6,10 +6,10 @@ import json
 
 import click
 
-from ..analysis import GraspAnalysis
-from ..analysis import analyze as run_analysis
-from ..io import load_grasp
-from ..report import fmt, fmt_vec, table
+from ...analysis import GraspAnalysis
+from ...analysis import analyze as run_analysis
+from ...files.grasp_file import load_grasp
+from ...report import fmt, fmt_vec, table
 
 __all__ = ["analyze", "render_report"]
 
@@ -29,7 +29,7 @@ def render_report(result: GraspAnalysis, name: str = "") -> str:
         ["LP optimum", fc.lp_measure],
         ["null intensities", fmt_vec(fc.null_intensities)],
         ["unprevented twist", fmt_vec(fc.certificate)],
-        ["why", fc.reason],
+        ["why", fc.message],
     ]))
     out.append("")
     out.append(table(["strong force closure (eq 37-39)", ""], [
@@ -39,20 +39,20 @@ def render_report(result: GraspAnalysis, name: str = "") -> str:
         ["c_row = -W^+ g_ext", fmt_vec(sfc.row_intensities)],
         ["squeezable contacts", str([i for i, s in enumerate(sfc.squeezable) if s])],
         ["two-stage measure", sfc.measure],
-        ["why", sfc.reason],
+        ["why", sfc.message],
     ]))
     out.append("")
     rows = [["status", mo.status.value]]
     if mo.object_velocity is not None:
         rows.append(["object velocity q_dot", fmt_vec(mo.object_velocity)])
-        rows.append(["tie-break", mo.tie_break])
+        rows.append(["tie-break", mo.velocity_tie_break])
         rows.append(["power -g^T q_dot", mo.power])
         rows.append(["hand power (J theta_dot)^T c", mo.hand_power])
         rows.append(["active contacts", str(list(mo.active_contacts))])
         if mo.free_directions is not None:
             rows.append(["free directions (eq 43)", "; ".join(fmt_vec(c) for c in mo.free_directions.T)])
         rows.append(["Corollary 5.2 (g_ext _|_ N(W_ac^T))", mo.corollary_5_2])
-        rows.append(["active contacts independent (Cor 5.3)", mo.active_independent])
+        rows.append(["active contacts independent (Cor 5.3)", mo.active_contacts_independent])
     if mo.unstable_twist is not None:
         rows.append(["falling twist", fmt_vec(mo.unstable_twist)])
     if mo.crushing_intensities is not None:
@@ -81,7 +81,7 @@ def render_report(result: GraspAnalysis, name: str = "") -> str:
 
 @click.command("analyze")
 @click.argument("file", type=click.Path(dir_okay=False, path_type=str))
-@click.option("--json", "as_json", is_flag=True, help="Print SPEC.md's JSON object.")
+@click.option("--json", "as_json", is_flag=True, help="Print the report as one JSON object.")
 @click.option("--engine", type=click.Choice(["highs", "fast", "auto"]), default="highs", show_default=True,
               help="The analysis core interpreted with HiGHS (no compilation: one grasp in about 0.2 s "
                    "from process start), or compiled ('fast', 'auto': loading numba and the compiled core "

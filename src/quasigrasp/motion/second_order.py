@@ -41,7 +41,7 @@ fixed point ``p_i``) or ``"hand_faces"`` (the object touches fixed hand lines wi
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -51,16 +51,17 @@ from ..geometry.polygon import ConvexPolygon, as_pose, rotation_2d
 from ..grasp import Grasp, Gravity
 from ..hand.chain import PlanarHand
 from ..hand.contacts import HandContact, grasp_from_contacts
-from ..motion import MotionResult, MotionStatus, predict_motion
+from ..hand.kinematics import GapFunction, gap_functions, integrate_twist, project_pose
+from ..results import Result, SecondOrderStatus, json_meta
 from ..validation import GraspInputError, as_vector
-from ._kinematics import GapFunction, gap_functions, integrate_twist, project_pose
+from .velocity import MotionResult, MotionStatus, predict_motion
 
 __all__ = ["RESOLUTIONS", "ContactState", "HigherOrderResult", "resolve_indeterminate"]
 
 FloatArray = NDArray[np.float64]
 
 #: The possible answers of :func:`resolve_indeterminate`.
-RESOLUTIONS = ("higher_order_stable", "higher_order_unstable", "unresolved")
+RESOLUTIONS = tuple(s.value for s in SecondOrderStatus)
 
 
 @dataclass(frozen=True, eq=False)
@@ -91,34 +92,29 @@ class ContactState:
 
 
 @dataclass(frozen=True)
-class HigherOrderResult:
+class HigherOrderResult(Result):
     """The verdict of :func:`resolve_indeterminate`.
 
-    ``directions`` (3 x k): the free twists used (about the reference point, unit in the
-    metric ``vx^2 + vy^2 + (L w)^2``); ``hessian`` (k x k) and ``eigenvalues``: the
-    second-order change of the potential along them, in units of ``m |a| / L``;
-    ``energy_changes`` (k x 2): ``U(+eps d_i) - U_0`` and ``U(-eps d_i) - U_0`` in units of
-    ``m |a| L eps^2``; ``falling_direction``: a twist along which U falls (unstable only).
+    ``status`` (and ``resolution``, the same value): higher_order_stable,
+    higher_order_unstable or unresolved. ``directions`` (3 x k; rows in JSON): the free twists
+    used (about the reference point, unit in the metric ``vx^2 + vy^2 + (L w)^2``);
+    ``hessian`` (k x k) and ``eigenvalues``: the second-order change of the potential along
+    them, in units of ``m |a| / L``; ``energy_changes`` (k x 2): ``U(+eps d_i) - U_0`` and
+    ``U(-eps d_i) - U_0`` in units of ``m |a| L eps^2``; ``falling_direction``: a twist along
+    which U falls (unstable only).
     """
 
+    status: SecondOrderStatus = field(init=False)
     resolution: str
-    directions: FloatArray
+    directions: FloatArray = field(metadata=json_meta(encode=np.transpose))
     hessian: FloatArray
     eigenvalues: FloatArray
     energy_changes: FloatArray
     falling_direction: FloatArray | None = None
     message: str = ""
 
-    def to_dict(self) -> dict[str, Any]:
-        return {
-            "resolution": self.resolution,
-            "directions": self.directions.T.tolist(),
-            "hessian": self.hessian.tolist(),
-            "eigenvalues": self.eigenvalues.tolist(),
-            "energy_changes": self.energy_changes.tolist(),
-            "falling_direction": None if self.falling_direction is None else self.falling_direction.tolist(),
-            "message": self.message,
-        }
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "status", SecondOrderStatus(self.resolution))
 
 
 def _grasp_model(grasp: Grasp, model: str) -> tuple[FloatArray, list[GapFunction], FloatArray, float, FloatArray,
@@ -165,7 +161,7 @@ def resolve_indeterminate(
     size; ``flat_tol``: eigenvalues of the dimensionless Hessian within it count as zero;
     ``model`` (bare grasps only): ``"object_faces"`` or ``"hand_faces"`` (module docstring).
 
-    >>> from quasigrasp.paper import figure_four
+    >>> from quasigrasp.reproduction.paper import figure_four
     >>> resolve_indeterminate(figure_four()).resolution   # box on a level palm: neutral
     'unresolved'
     """

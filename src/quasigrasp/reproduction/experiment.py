@@ -4,13 +4,13 @@ Trinkle timed "10 000 frictionless planar grasps with from 3 to 18 contacts per 
 LP (force formulation, simplex in C) grew linearly in n_c, the classical approach
 exponentially; the classical approach was faster up to nine contacts and the LP ten times
 faster at 18. Here, side by side in one run on the draw of
-:mod:`quasigrasp.experiment_draw`, for each n_c:
+:mod:`quasigrasp.reproduction.experiment_draw`, for each n_c:
 
 * ``fast``: :func:`quasigrasp.batch_kernels.predict_motion_batch`, the velocity formulation
   with the exact status (Theorems 2, 4, 5 and the least-norm velocity when indeterminate),
   compiled, all grasps of that n_c in one call, on one core (and on all cores);
 * ``reference``: :func:`quasigrasp.predict_motion` through HiGHS, one grasp per call;
-* ``classical`` / ``classical (C(n_c, n_q))``: :func:`quasigrasp.classical.classical_status`,
+* ``classical`` / ``classical (C(n_c, n_q))``: :func:`quasigrasp.motion.classical.classical_status`,
   all 2^n_c mode combinations (numpy-vectorised), and the cheaper square variant;
 * ``naive``: the velocity formulation through ``scipy.optimize.linprog(method="highs")``,
   what a user would write (status only, no uniqueness test);
@@ -38,6 +38,7 @@ from typing import Any
 
 import numpy as np
 
+from .examples import example_path
 from .experiment_draw import GraspDraw, draw_grasps
 
 __all__ = ["ExperimentResult", "ExperimentRow", "experiment_summary", "run_experiment", "write_plot"]
@@ -167,17 +168,16 @@ def _set_threads(n: int | None) -> int:
 
 
 def _analyze_seconds() -> float | None:
-    example = Path(__file__).resolve().parents[2] / "examples" / "cube_in_corner.json"
-    if not example.exists():
-        return None
+    """Median wall time of ``quasigrasp analyze`` on one example grasp (package data), from process start."""
     times = []
-    for _ in range(5):
-        t0 = time.perf_counter()
-        proc = subprocess.run([sys.executable, "-m", "quasigrasp", "analyze", str(example), "--json"],
-                              capture_output=True, check=False)
-        times.append(time.perf_counter() - t0)
-        if proc.returncode != 0:
-            return None
+    with example_path("cube_in_corner.json") as example:
+        for _ in range(5):
+            t0 = time.perf_counter()
+            proc = subprocess.run([sys.executable, "-m", "quasigrasp", "analyze", str(example), "--json"],
+                                  capture_output=True, check=False)
+            times.append(time.perf_counter() - t0)
+            if proc.returncode != 0:
+                return None
     return statistics.median(times)
 
 
@@ -198,9 +198,9 @@ def run_experiment(
     The classical approach is timed on as many grasps of each n_c as fit in about
     ``classical_budget`` seconds (at least 1); the scipy baseline on ``naive_samples``.
     """
-    from . import batch_kernels as bk
-    from .classical import classical_status
-    from .motion import predict_motion
+    from .. import batch_kernels as bk
+    from ..motion import predict_motion
+    from ..motion.classical import classical_status
 
     rng = np.random.default_rng(seed)
     draws: dict[int, GraspDraw] = {n: draw_grasps(rng, n, per_nc) for n in contacts}
@@ -294,7 +294,7 @@ def _us(t: float) -> str:
 
 def format_table(result: ExperimentResult) -> str:
     """The experiment as a text table (times in microseconds per grasp)."""
-    from .report import table
+    from ..report import table
 
     rows = []
     for r in result.rows:

@@ -1,4 +1,4 @@
-"""Grasp files (JSON, or YAML) and their dictionary form (SPEC.md, "Grasp file").
+"""Grasp files (JSON, or YAML) and their dictionary form (the README's "Grasp files").
 
 Contact form::
 
@@ -38,8 +38,9 @@ from typing import Any
 
 import numpy as np
 
-from .grasp import Grasp, Gravity, clean_roundoff
-from .validation import GraspInputError, as_matrix, as_vector, check_keys
+from ..grasp import Grasp, Gravity, clean_roundoff, register_dict_form
+from ..validation import GraspInputError, as_matrix, as_vector, check_keys
+from .json_input import parse_json, read_text
 
 __all__ = ["grasp_from_dict", "grasp_to_dict", "load_grasp", "read_grasp_data", "save_grasp"]
 
@@ -124,7 +125,7 @@ def grasp_from_dict(data: Any) -> Grasp:
             raise GraspInputError("hand", "the hand model is planar (dimension 2)")
         if any(has_jac) or "joint_velocity" in data or any(np.any(h) for h in hand_v):
             raise GraspInputError("hand", "give a hand, or per-contact jacobians/hand velocities, not both")
-        from .hand_file import hand_from_dict
+        from .hand_section import hand_from_dict  # the hand model is loaded only for a file that has one
 
         hand = hand_from_dict(data["hand"], contacts)
         unit = nrm / np.linalg.norm(nrm, axis=1)[:, None]
@@ -203,14 +204,10 @@ def grasp_to_dict(grasp: Grasp) -> dict[str, Any]:
 
 
 def read_grasp_data(path: str | Path) -> Any:
-    """The parsed content of a grasp file (JSON, or YAML for .yaml/.yml)."""
+    """The parsed content of a grasp file (JSON, or YAML for .yaml/.yml); an unreadable file
+    or malformed content raises GraspInputError("file") (:mod:`.json_input`)."""
     p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise GraspInputError("file", f"{p}: no such file") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise GraspInputError("file", f"{p}: cannot be read ({exc.__class__.__name__})") from None
+    text = read_text(p)
     if p.suffix.lower() in (".yaml", ".yml"):
         import yaml
 
@@ -222,29 +219,11 @@ def read_grasp_data(path: str | Path) -> Any:
             raise GraspInputError("file", f"{p}: malformed YAML{where}") from None
         except RecursionError:
             raise GraspInputError("file", f"{p}: nested too deeply") from None
-    try:
-        return json.loads(text, parse_constant=_reject_constant)
-    except RecursionError:
-        raise GraspInputError("file", f"{p}: nested too deeply") from None
-    except GraspInputError:
-        raise
-    except ValueError as exc:  # e.g. an integer of more than 4300 digits
-        if not isinstance(exc, json.JSONDecodeError):
-            raise GraspInputError("file", f"{p}: {exc}") from None
-        raise _decode_error(p, exc) from None
-
-
-def _decode_error(p: Path, exc: json.JSONDecodeError) -> GraspInputError:
-    where = f"line {exc.lineno} column {exc.colno}"
-    return GraspInputError("file", f"{p}: malformed JSON at {where}: {exc.msg}")
-
-
-def _reject_constant(name: str) -> float:
-    raise GraspInputError("file", f"non-finite number {name} is not allowed")
+    return parse_json(text, "file", str(p))
 
 
 def load_grasp(path: str | Path) -> Grasp:
-    """Read a grasp file (SPEC.md's format).
+    """Read a grasp file (the format of the README's "Grasp files").
 
     >>> import tempfile, os
     >>> f = os.path.join(tempfile.mkdtemp(), "g.json")
@@ -265,3 +244,6 @@ def save_grasp(grasp: Grasp, path: str | Path) -> None:
         p.write_text(yaml.safe_dump(data, sort_keys=False), encoding="utf-8")
     else:
         p.write_text(json.dumps(data, indent=2) + "\n", encoding="utf-8")
+
+
+register_dict_form(grasp_from_dict, grasp_to_dict)  # behind Grasp.from_dict and Grasp.to_dict

@@ -22,7 +22,7 @@ __all__ = ["study"]
 def study(n_objects: int, n_steps: int, seed: int, as_json: bool, quick: bool, max_tilt: float) -> None:
     """Manipulate random convex polygons with a palm and two fingers and count how often the
     grasps met are first-order indeterminate (the paper: about 5%)."""
-    from ..simulation.study import format_study, run_study
+    from ...reproduction.study import format_study, run_study
 
     if quick:
         n_objects, n_steps = 8, 20

@@ -19,8 +19,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .closure import closure_type, form_closure, strong_force_closure
-from .grasp import Grasp, Gravity
+from ..closure import closure_type, form_closure, strong_force_closure
+from ..grasp import Grasp, Gravity
 
 __all__ = [
     "TABLE_ONE",
@@ -35,7 +35,7 @@ __all__ = [
     "table_two_grasp",
 ]
 
-#: Table I as printed: alpha, d. Form closure for atan(7/4) < alpha < pi/2 (SPEC.md).
+#: Table I as printed: alpha, d. Form closure for atan(7/4) < alpha < pi/2.
 TABLE_ONE: tuple[tuple[float, float], ...] = (
     (1.04, 0.0), (1.06, 0.020), (1.1, 0.097), (1.2, 0.300), (1.3, 0.267),
     (1.4, 0.170), (1.5, 0.071), (1.56, 0.010), (1.5707, 0.0), (1.58, 0.0),

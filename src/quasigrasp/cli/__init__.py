@@ -1,6 +1,6 @@
 """The ``quasigrasp`` command line.
 
-Subcommands live in :mod:`quasigrasp.commands` and are imported only when run, so that
+Subcommands live in :mod:`quasigrasp.cli.commands` and are imported only when run, so that
 ``quasigrasp analyze`` starts fast. Every error caused by the input is printed as one line
 on stderr with exit status 2, never a traceback.
 """
@@ -16,19 +16,19 @@ from typing import Any
 
 import click
 
-from .validation import GraspInputError
+from ..validation import GraspInputError
 
 __all__ = ["main"]
 
 #: name -> (module, attribute, one-line help)
 COMMANDS: dict[str, tuple[str, str, str]] = {
-    "analyze": ("quasigrasp.commands.analyze", "analyze", "Analyse one grasp file: closure, motion, forces."),
-    "paper": ("quasigrasp.commands.paper", "paper", "Reproduce the paper's tables, figures and experiment."),
-    "bench": ("quasigrasp.commands.bench", "bench", "The paper's timing experiment, reproduced and beaten."),
-    "batch": ("quasigrasp.commands.batch", "batch", "Analyse many grasps (JSON lines) at once."),
-    "plot": ("quasigrasp.commands.plot", "plot", "Draw a grasp: contacts, forces, predicted motion."),
-    "simulate": ("quasigrasp.commands.simulate", "simulate", "Quasi-static manipulation along a joint trajectory."),
-    "study": ("quasigrasp.commands.study", "study", "The paper's simulation study on random polygons."),
+    "analyze": ("quasigrasp.cli.commands.analyze", "analyze", "Analyse one grasp file: closure, motion, forces."),
+    "paper": ("quasigrasp.cli.commands.paper", "paper", "Reproduce the paper's tables, figures and experiment."),
+    "bench": ("quasigrasp.cli.commands.bench", "bench", "The paper's timing experiment, reproduced and beaten."),
+    "batch": ("quasigrasp.cli.commands.batch", "batch", "Analyse many grasps (JSON lines) at once."),
+    "plot": ("quasigrasp.cli.commands.plot", "plot", "Draw a grasp: contacts, forces, predicted motion."),
+    "simulate": ("quasigrasp.cli.commands.simulate", "simulate", "Quasi-static manipulation along a joint trajectory."),
+    "study": ("quasigrasp.cli.commands.study", "study", "The paper's simulation study on random polygons."),
 }
 
 
@@ -119,7 +119,3 @@ def main(argv: Sequence[str] | None = None) -> int:
     if isinstance(result, int):
         return result
     return 0
-
-
-if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())

@@ -48,10 +48,10 @@ from numpy.typing import NDArray
 from ..geometry.polygon import ConvexPolygon, random_convex_polygon, rotation_2d
 from ..hand.chain import Finger, Palm, PlanarHand
 from ..hand.contacts import find_contacts
+from ..hand.kinematics import signed_distance
+from ..simulation.scene import Scene, polygon_inertia
+from ..simulation.simulate import simulate
 from ..validation import GraspInputError
-from ._kinematics import signed_distance
-from .scene import Scene, polygon_inertia
-from .simulate import simulate
 
 __all__ = ["PAPER_INDETERMINATE_FRACTION", "StudyResult", "random_scene", "run_study", "study_summary"]
 

@@ -1,0 +1,103 @@
+"""Reading input files and parsing JSON: the one place where an unreadable file, bad UTF-8 or
+malformed JSON becomes a :class:`~quasigrasp.validation.GraspInputError`.
+
+Grasp files (:mod:`.grasp_file`), scene files (:mod:`.scene_file`) and batch records
+(:mod:`.batch_records`) all read through these functions, so the same fault gets the same
+one-line message everywhere (the command line prints it as ``quasigrasp: error: FIELD: ...``
+with exit status 2). The non-finite constants ``NaN``, ``Infinity`` and ``-Infinity`` (not
+JSON, but Python's ``json`` writes them) are refused like any other malformed JSON, unless the
+caller passes ``allow_non_finite=True``: then they are parsed as numbers and the field that
+holds one refuses it by name (every number of a file is checked to be finite). Grasp files and
+batch records refuse them here; scene files name the field.
+
+>>> parse_json('{"a": [1, 2]}', "file", "g.json")
+{'a': [1, 2]}
+>>> parse_json('[1,', "file", "g.json")
+Traceback (most recent call last):
+...
+quasigrasp.validation.GraspInputError: file: g.json: malformed JSON at line 1 column 4: Expecting value
+>>> parse_json('[1, NaN]', "line", "7")
+Traceback (most recent call last):
+...
+quasigrasp.validation.GraspInputError: line: 7: non-finite number NaN is not allowed
+>>> parse_json('[1, NaN]', allow_non_finite=True)
+[1, nan]
+>>> parse_json('[1, 2', "line", "7", one_line=True)
+Traceback (most recent call last):
+...
+quasigrasp.validation.GraspInputError: line: 7: malformed JSON at column 6: Expecting ',' delimiter
+>>> parse_json("[" * 100000, "line", "7", one_line=True)
+Traceback (most recent call last):
+...
+quasigrasp.validation.GraspInputError: line: 7: nested too deeply
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+from ..validation import GraspInputError
+
+__all__ = ["decode_utf8", "parse_json", "read_bytes", "read_text"]
+
+
+def _prefix(where: str) -> str:
+    return f"{where}: " if where else ""
+
+
+def read_bytes(path: str | Path, field: str = "file") -> bytes:
+    """The bytes of the file at ``path``; a missing or unreadable file raises GraspInputError(field)."""
+    p = Path(path)
+    try:
+        return p.read_bytes()
+    except FileNotFoundError:
+        raise GraspInputError(field, f"{p}: cannot read: no such file") from None
+    except IsADirectoryError:
+        raise GraspInputError(field, f"{p}: cannot read: is a directory") from None
+    except OSError as exc:
+        raise GraspInputError(field, f"{p}: cannot read: {exc.strerror or exc.__class__.__name__}") from None
+
+
+def decode_utf8(raw: bytes | str, field: str = "file", where: str = "") -> str:
+    """``raw`` as text (UTF-8, a leading byte-order mark dropped); else GraspInputError(field)."""
+    if isinstance(raw, str):
+        return raw
+    try:
+        return raw.decode("utf-8-sig")
+    except UnicodeDecodeError:
+        raise GraspInputError(field, f"{_prefix(where)}not valid UTF-8 text") from None
+
+
+def read_text(path: str | Path, field: str = "file") -> str:
+    """The text (UTF-8) of the file at ``path``; errors as :func:`read_bytes` and :func:`decode_utf8`."""
+    return decode_utf8(read_bytes(path, field), field, str(path))
+
+
+def parse_json(text: str | bytes, field: str = "file", where: str = "", *, one_line: bool = False,
+               allow_non_finite: bool = False) -> Any:
+    """The JSON value of ``text``; every failure is one GraspInputError naming ``field``, its
+    message starting with ``where`` (a file name, a line number...). ``one_line``: ``text`` is
+    one line of the input, the line ``where`` names, so a position is its column alone (JSON
+    lines); ``allow_non_finite``: see the module docstring.
+    """
+    text = decode_utf8(text, field, where)
+
+    def non_finite(name: str) -> float:
+        if allow_non_finite:
+            return float(name)
+        raise GraspInputError(field, f"{_prefix(where)}non-finite number {name} is not allowed")
+
+    try:
+        return json.loads(text, parse_constant=non_finite)
+    except GraspInputError:
+        raise
+    except json.JSONDecodeError as exc:
+        at = f"column {exc.colno}" if one_line else f"line {exc.lineno} column {exc.colno}"
+        problem = f"{_prefix(where)}malformed JSON at {at}: {exc.msg}"
+        raise GraspInputError(field, problem) from None
+    except RecursionError:
+        raise GraspInputError(field, f"{_prefix(where)}nested too deeply") from None
+    except ValueError as exc:  # e.g. an integer of more than 4300 digits
+        raise GraspInputError(field, f"{_prefix(where)}{exc}") from None
