@@ -10,7 +10,7 @@ import pytest
 
 from quasigrasp.batch import analyze_records, analyze_records_fast
 from quasigrasp.cli import main
-from quasigrasp.experiment_draw import draw_grasps
+from quasigrasp.reproduction.experiment_draw import draw_grasps
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -59,8 +59,14 @@ def test_fast_batch_command(tmp_path: Path, capsys: pytest.CaptureFixture[str]) 
     path.write_text("\n".join(json.dumps(r) for r in recs) + "\nnot json\n")
     code = main(["batch", str(path), "--fast", "--only", "motion"])
     out, err = capsys.readouterr()
-    assert code == 2 and err.count("\n") == 1  # the bad records are reported, the rest analysed
+    assert code == 2 and err == "quasigrasp: 2 of 41 records had errors\n"  # reported; the rest analysed
     rows = [json.loads(line) for line in out.splitlines()]
     assert len(rows) == len(recs) + 1
-    assert sum(r["ok"] for r in rows) == len(recs) - 1
-    assert all("motion" in r and "closure" not in r for r in rows if r["ok"])
+    assert [r["index"] for r in rows] == list(range(len(recs) + 1))
+    assert [(i, r["error"]) for i, r in enumerate(rows) if not r["ok"]] == [
+        (5, "contacts: at least one contact is required"),
+        (40, "line: 41: malformed JSON at column 1: Expecting value")]
+    for r in rows:
+        if r["ok"]:  # --only motion: the motion section and nothing else
+            assert set(r) == {"index", "ok", "engine", "n_q", "n_c", "motion"}, sorted(r)
+            assert set(r["motion"]) == {"status", "object_velocity", "contact_forces", "contact_modes"}

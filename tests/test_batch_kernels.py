@@ -339,21 +339,28 @@ def test_normalize_arrays_matches_grasp_normalized() -> None:
 
 
 def test_bad_input() -> None:
+    from quasigrasp import GraspInputError
+
+    def error(call):  # type: ignore[no-untyped-def]
+        with pytest.raises(GraspInputError) as info:
+            call()
+        return info.value.field, str(info.value)
+
     w = np.zeros((2, 3, 2))
     w[:, 0] = 1.0
-    with pytest.raises(ValueError, match="W"):
-        bk.predict_motion_batch(np.zeros((2, 4, 2)), np.zeros((2, 4)), np.zeros((2, 2)))
-    with pytest.raises(ValueError, match="g"):
-        bk.predict_motion_batch(w, np.zeros((2, 2)), np.zeros((2, 2)))
-    with pytest.raises(ValueError, match="b"):
-        bk.predict_motion_batch(w, np.zeros((2, 3)), np.zeros((2, 3)))
-    with pytest.raises(ValueError, match="non-finite"):
-        bk.form_closure_batch(np.where(w == 1.0, np.nan, w))
-    w[1, 0, 1] = 0.0
-    with pytest.raises(ValueError, match="zero force part"):
-        bk.form_closure_batch(w)
-    with pytest.raises(ValueError, match="engine"):
-        bk.predict_motion_batch(np.ones((1, 3, 1)), np.zeros((1, 3)), engine="simplex")
+    assert error(lambda: bk.predict_motion_batch(np.zeros((2, 4, 2)), np.zeros((2, 4)), np.zeros((2, 2)))) == (
+        "W", "W: expected shape (B, 3 or 6, n_c >= 1), got (2, 4, 2)")
+    assert error(lambda: bk.predict_motion_batch(w, np.zeros((2, 2)), np.zeros((2, 2)))) == (
+        "g", "g: expected shape (2, 3), got (2, 2)")
+    assert error(lambda: bk.predict_motion_batch(w, np.zeros((2, 3)), np.zeros((2, 3)))) == (
+        "b", "b: expected shape (2, 2), got (2, 3)")
+    assert error(lambda: bk.form_closure_batch(np.where(w == 1.0, np.nan, w))) == (
+        "W", "W: contains non-finite numbers")
+    w[1, 0, 1] = 0.0  # grasp 1, contact 1: normal (0, 0)
+    assert error(lambda: bk.form_closure_batch(w)) == (
+        "W[1]", "W[1]: column 1 has a zero force part (zero normal)")
+    assert error(lambda: bk.predict_motion_batch(np.ones((1, 3, 1)), np.zeros((1, 3)), engine="simplex")) == (
+        "engine", "engine: expected one of auto, fast, highs, got 'simplex'")
 
 
 def test_empty_batch_and_warm_up() -> None:

@@ -14,14 +14,14 @@ import numpy as np
 import pytest
 from numpy.typing import NDArray
 
-from quasigrasp import Grasp, Gravity, predict_motion
-from quasigrasp.classical import (
+from quasigrasp import Grasp, GraspInputError, Gravity, predict_motion
+from quasigrasp.motion import MotionResult, MotionStatus
+from quasigrasp.motion.classical import (
     STATUS_CODES,
     ClassicalResult,
     classical_motion,
     classical_status,
 )
-from quasigrasp.motion import MotionResult, MotionStatus
 
 FloatArray = NDArray[np.float64]
 FOS = MotionStatus.FIRST_ORDER_STABLE
@@ -249,7 +249,12 @@ def test_spatial_box_on_table_is_indeterminate_with_nonunique_forces() -> None:
 def test_box_on_tilted_floor_is_unstable() -> None:
     r, m = _both(Grasp.planar(*FLOOR, gravity=TILTED))
     assert r.status is UNS and r.solutions == ()
-    assert m.unstable_twist is not None and m.unstable_twist[0] < 0  # slides down, to the left
+    t = m.unstable_twist
+    g = Grasp.planar(*FLOOR, gravity=TILTED)
+    # W = [(0, 1, -1), (0, 1, 1)]: the twist keeps both floor contacts (W^T t >= 0) and lowers the
+    # potential energy (-g^T t < 0, g = (-6, -8, 6): it slides down, to the left
+    assert np.all(g.wrench_matrix.T @ t >= -1e-12), g.wrench_matrix.T @ t
+    assert -g.external_wrench @ t < -1e-6 * np.linalg.norm(t) and t[0] < 0
 
 
 def test_box_in_tilted_corner_is_first_order_stable_with_forces_by_hand() -> None:
@@ -278,7 +283,11 @@ def test_two_fingers_squeezing_a_box_is_infeasible() -> None:
                      hand_velocity=[[0.1, 0], [-0.1, 0]])
     r, m = _both(g)
     assert r.status is INF and r.solutions == () and r.combinations_checked == 4
-    assert m.crushing_intensities is not None
+    # Farkas certificate: W c = 0 with W = [(1, 0, 0), (-1, 0, 0)] means c1 = c2, and (J theta_dot)^T c =
+    # 0.1 c1 + 0.1 c2 > 0: the two fingers crush the box
+    c = m.crushing_intensities
+    np.testing.assert_allclose(c / c.max(), [1.0, 1.0], atol=1e-12)
+    assert g.hand_normal_velocity @ c > 0
 
 
 def test_results_are_in_physical_units() -> None:
@@ -332,14 +341,26 @@ def test_square_variant_cannot_see_indeterminate_solutions() -> None:
     sq = classical_motion(g, variant="square")
     assert classical_motion(g).status is IND
     assert sq.status is FOS and sq.combinations_checked == 1 and not sq.complete
-    assert "cannot see" in sq.message and "cannot see" in (classical_motion.__doc__ or "")
+    # its one regular system keeps all three contacts: at rest, the floor carries the weight 9.81 evenly
+    # (COM midway), the wall nothing; the sliding-away solution of the full enumeration is not seen
+    assert len(sq.solutions) == 1
+    s = sq.solutions[0]
+    assert s.contact_modes == ("maintained",) * 3 and s.velocity_unique
+    np.testing.assert_allclose(s.contact_forces, [4.905, 4.905, 0.0], atol=1e-12)
+    np.testing.assert_allclose(s.object_velocity, 0.0, atol=1e-12)
+    assert sq.message.startswith("square variant (exactly n_q maintained contacts; cannot see degenerate or "
+                                 "indeterminate solutions)")
 
 
 def test_square_variant_needs_full_rank() -> None:
-    with pytest.raises(ValueError, match="rank"):
+    with pytest.raises(GraspInputError) as info:
         classical_motion(Grasp.planar(*FLOOR, gravity=BOX_G), variant="square")
-    with pytest.raises(ValueError, match="variant"):
+    assert info.value.field == "variant"
+    assert info.value.problem == ("'square' needs rank(W_n) = n_q = 3, got rank 2 (n_c = 2): no square system is "
+                                  "regular; use variant='all'")
+    with pytest.raises(GraspInputError) as info:
         classical_motion(Grasp.planar(*FLOOR, gravity=BOX_G), variant="some")
+    assert str(info.value) == "variant: expected 'all' or 'square', got 'some'"
 
 
 # ----------------------------------------------------------------------------- API details
@@ -348,15 +369,21 @@ def test_square_variant_needs_full_rank() -> None:
 def test_contact_count_guard() -> None:
     rng = np.random.default_rng(5)
     big = random_grasp(rng, 2, 17, "inward")
-    with pytest.raises(ValueError, match=r"n_c = 17.*max_contacts = 16"):
+    with pytest.raises(GraspInputError) as info:
         classical_motion(big)
+    assert info.value.field == "max_contacts"
+    assert info.value.problem == ("n_c = 17 contacts exceeds max_contacts = 16: the classical approach enumerates "
+                                  "2^n_c = 131072 combinations; pass force=True or raise max_contacts")
     small = random_grasp(rng, 2, 5, "inward")
-    with pytest.raises(ValueError, match=r"n_c.*max_contacts"):
+    with pytest.raises(GraspInputError) as info:
         classical_motion(small, max_contacts=4)
-    with pytest.raises(ValueError, match=r"n_c.*max_contacts"):
-        ng = small.normalized()
+    assert info.value.field == "max_contacts" and info.value.problem.startswith(
+        "n_c = 5 contacts exceeds max_contacts = 4: the classical approach enumerates 2^n_c = 32 combinations")
+    ng = small.normalized()
+    with pytest.raises(GraspInputError) as info:
         classical_status(ng.wrench_matrix, ng.external_wrench, ng.hand_normal_velocity,
                          max_contacts=4)
+    assert info.value.field == "max_contacts" and info.value.problem.startswith("n_c = 5 contacts exceeds")
     assert classical_motion(small, max_contacts=4, force=True).combinations_checked == 32
 
 
@@ -389,8 +416,18 @@ def test_to_dict_is_json() -> None:
     d: dict[str, Any] = json.loads(json.dumps(r.to_dict()))
     assert d["status"] == "indeterminate" and d["variant"] == "all"
     assert d["combinations_checked"] == 8 and len(d["solutions"]) == 2
-    assert set(d["solutions"][0]) >= {"contact_modes", "object_velocity", "contact_forces",
-                                      "velocity_unique"}
+    assert set(d) == {"status", "variant", "complete", "combinations_checked", "solutions", "message"}
+    assert d["complete"] is True
+    # the box may stay against the wall (unique q_dot = 0) or slide away from it (any vx >= 0)
+    by_mode = {tuple(s["contact_modes"]): s for s in d["solutions"]}
+    assert set(by_mode) == {("maintained",) * 3, ("maintained", "maintained", "breaking")}
+    for s in d["solutions"]:
+        assert set(s) == {"contact_modes", "object_velocity", "contact_forces", "velocity_unique", "forces_unique"}
+        assert s["contact_forces"] == pytest.approx([4.905, 4.905, 0.0], abs=1e-12) and s["forces_unique"] is True
+    staying, sliding = by_mode[("maintained",) * 3], by_mode[("maintained", "maintained", "breaking")]
+    assert staying["velocity_unique"] is True and staying["object_velocity"] == pytest.approx([0, 0, 0], abs=1e-12)
+    assert sliding["velocity_unique"] is False and sliding["object_velocity"][0] > 0
+    assert sliding["object_velocity"][1:] == pytest.approx([0, 0], abs=1e-12)
 
 
 # ----------------------------------------------------------------------------- regression

@@ -15,7 +15,6 @@ round of checks in ``__post_init__``). These tests hold it to:
 from __future__ import annotations
 
 import dataclasses
-import math
 
 import numpy as np
 import pytest
@@ -207,10 +206,18 @@ def test_fast_grasp_is_a_complete_grasp():
     tol = Tolerances()
     g = Grasp.planar([[0, 0], [1, 0]], [[0, 1], [0, 1]], external_wrench=[0, -1, 0], hand=hand,
                      normal_jacobian=jn, joint_velocity=jv, tolerances=tol)
+    # every field is set, and to what the checking path (tuples) sets it
+    slow = Grasp.planar(((0, 0), (1, 0)), ((0, 1), (0, 1)), external_wrench=(0, -1, 0), hand=hand,
+                        normal_jacobian=jn, joint_velocity=jv, tolerances=tol)
     for f in dataclasses.fields(Grasp):
-        getattr(g, f.name)
+        fast_value, slow_value = getattr(g, f.name), getattr(slow, f.name)
+        if isinstance(slow_value, np.ndarray):
+            assert fast_value.tobytes() == slow_value.tobytes() and fast_value.shape == slow_value.shape, f.name
+        else:
+            assert fast_value is slow_value or fast_value == slow_value, f.name
+    np.testing.assert_array_equal(g.wrench_matrix, [[0, 0], [1, 1], [0, 1]])  # (n, x n_y - y n_x)
     assert g.hand is hand and g.normal_jacobian is jn and g.joint_velocity is jv and g.tolerances is tol
-    assert "Grasp(" in repr(g)
+    assert repr(g) == repr(slow) and repr(g).startswith("Grasp(")
     assert (g.n_q, g.n_c, g.dimension) == (3, 2, 2)
     with pytest.raises(dataclasses.FrozenInstanceError):
         g.points = None  # type: ignore[misc]
@@ -371,7 +378,7 @@ def test_load_and_velocity_conflicts_name_the_field():
     assert error_of(lambda: Grasp.spatial(P3, N3, gravity=g)).startswith("gravity.center_of_mass: ")
     assert error_of(lambda: build(2, hand_velocity=V2, hand_normal_velocity=[0, 0, 0])).startswith("hand_velocity: ")
     assert error_of(lambda: build(2, tolerances="x")).startswith("tolerances: ")
-    with pytest.raises(TypeError):
+    with pytest.raises(TypeError, match="unexpected keyword argument 'bogus'"):
         build(2, bogus=1)
 
 
@@ -452,6 +459,6 @@ def test_integer_lists_convert_like_as_matrix():
         else:
             assert_same_arrays(Grasp.planar(pts, N2[:2], external_wrench=[0, 0, 0]), want)
     # a flat list of ints beyond int64 is fine (a vector), a row of them is not (as before)
-    assert math.isfinite(Grasp.planar([[0, 0]], [[0, 1]], external_wrench=[10**20, 0, 0]).external_wrench[0])
+    assert Grasp.planar([[0, 0]], [[0, 1]], external_wrench=[10**20, 0, 0]).external_wrench.tolist() == [1e20, 0, 0]
     assert error_of(lambda: Grasp.planar([[10**20, 0]], [[0, 1]], external_wrench=[0, 0, 0])).startswith(
         "contacts.point: expected a rectangular array")

@@ -1,4 +1,4 @@
-"""Grasp files: the SPEC forms, JSON/YAML round trips, and bad input naming the field."""
+"""Grasp files: the documented forms, JSON/YAML round trips, and bad input naming the field."""
 
 from __future__ import annotations
 
@@ -11,8 +11,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import quasigrasp as qg
+from quasigrasp.files.grasp_file import grasp_from_dict, grasp_to_dict, load_grasp, save_grasp
 from quasigrasp.grasp import Grasp, Gravity
-from quasigrasp.io import grasp_from_dict, grasp_to_dict, load_grasp, save_grasp
 
 HYP = settings(derandomize=True, max_examples=30, deadline=None)
 
@@ -49,7 +49,7 @@ def same(a: Grasp, b: Grasp) -> None:
     np.testing.assert_array_equal(a.hand_normal_velocity, b.hand_normal_velocity)
 
 
-# ---------------------------------------------------------------------------- SPEC forms
+# ---------------------------------------------------------------------------- the documented forms
 def test_contact_form_with_hand_velocity():
     g = grasp_from_dict(PLANAR)
     ref = Grasp.planar([[0, 0], [1, 0], [0, 0.5]], [[0, 1], [0, 1], [1, 0]],
@@ -138,7 +138,8 @@ def test_to_dict_from_dict_identity():
     for data in (PLANAR, GRAVITY, MATRIX):
         g = grasp_from_dict(copy.deepcopy(data))
         same(g, Grasp.from_dict(g.to_dict()))
-        json.dumps(g.to_dict())  # plain JSON types
+        d = g.to_dict()
+        assert json.loads(json.dumps(d)) == d  # plain JSON types: a JSON round trip changes nothing
 
 
 # ---------------------------------------------------------------------------- bad input
@@ -274,8 +275,9 @@ def test_non_finite_constant_in_json_file(tmp_path, token):
     assert token in path.read_text()
     with pytest.raises(qg.GraspInputError) as exc:
         load_grasp(path)
-    assert exc.value.field in ("file", "external_wrench")
-    assert "non-finite" in str(exc.value)
+    # refused by the JSON reader, before the grasp is built
+    assert exc.value.field == "file"
+    assert str(exc.value) == f"file: {path}: non-finite number {token} is not allowed"
 
 
 def test_overflowing_number_in_json_file(tmp_path):

@@ -143,8 +143,9 @@ def test_permuted_reorders_everything():
 
 def test_matrices_are_read_only():
     g = Grasp.from_matrices([[1, 0], [0, 1], [0, 0]], [0, 0, 0])
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"^assignment destination is read-only$"):
         g.wrench_matrix[0, 0] = 5.0
+    assert g.wrench_matrix[0, 0] == 1.0
 
 
 @pytest.mark.parametrize(
@@ -198,7 +199,8 @@ def test_from_matrices_bad_input():
     assert exc.value.field == "wrench_matrix"
     with pytest.raises(qg.GraspInputError) as exc:
         Grasp.from_matrices([[0, 1], [0, 0], [0, 0]], [0, 0, 0])
-    assert exc.value.field.startswith("wrench_matrix column 0")
+    assert exc.value.field == "wrench_matrix column 0"
+    assert str(exc.value) == "wrench_matrix column 0: has a zero force part (zero normal)"
     with pytest.raises(qg.GraspInputError) as exc:
         Grasp.from_matrices([[1, 0], [0, 1], [0, 0]], [0, 0, 0], [0, 0, 0])
     assert exc.value.field == "hand_normal_velocity"

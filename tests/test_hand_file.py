@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 import quasigrasp as qg
-from quasigrasp.io import grasp_from_dict
+from quasigrasp.files.grasp_file import grasp_from_dict
 from quasigrasp.validation import GraspInputError
 
 EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "finger_pushes_box.json"
@@ -24,11 +24,16 @@ def base() -> dict:
 def test_finger_pushes_box_velocity_matches_hand_kinematics() -> None:
     g = qg.load_grasp(EXAMPLE)
     # tip at (-1, 0.5), joint 0 at (-1.5, -0.5): tip velocity = w x r = -0.2 * (-1.0, 0.5) = (0.2, -0.1)
-    assert g.normal_jacobian is not None
+    # J_n: the palm rows are zero (the palm has no joints); the link-1 point (-1, 0.5) with normal (1, 0)
+    # moves by z x ((-1, 0.5) - (-1.5, -0.5)) = (-1, 0.5) per unit of joint 0 and by z x (0.5, 0) = (0, 0.5)
+    # per unit of joint 1: normal components -1 and 0
+    np.testing.assert_allclose(g.normal_jacobian, [[0.0, 0.0], [0.0, 0.0], [-1.0, 0.0]], atol=1e-12)
     assert np.allclose(g.hand_normal_velocity, [0.0, 0.0, 0.2])
     m = qg.predict_motion(g)
     assert m.status.value == "indeterminate"  # Fig. 4: the box may outrun the finger
     assert m.object_velocity == pytest.approx([0.2, 0.0, 0.0], abs=1e-9)
+    # the palm carries the weight 9.81 evenly (COM midway); nothing presses sideways, so the finger carries 0
+    np.testing.assert_allclose(m.contact_forces, [4.905, 4.905, 0.0], atol=1e-9)
 
 
 def test_jacobian_rows_match_finite_differences() -> None:
@@ -92,10 +97,13 @@ def test_bad_hand_input_names_field(edit, field: str) -> None:  # type: ignore[n
     edit(d)
     with pytest.raises(GraspInputError) as info:
         grasp_from_dict(d)
-    assert str(info.value).startswith(field), str(info.value)
+    assert info.value.field == field, str(info.value)
+    assert str(info.value).startswith(field + ": "), str(info.value)
 
 
 def test_finger_without_hand_section() -> None:
     d = {"dimension": 2, "contacts": [{"point": [0, 0], "normal": [0, 1], "finger": 0}], "external_wrench": [0, -1, 0]}
-    with pytest.raises(GraspInputError, match=r"contacts\[0\]\.finger"):
+    with pytest.raises(GraspInputError) as info:
         grasp_from_dict(d)
+    assert info.value.field == "contacts[0].finger"
+    assert str(info.value) == "contacts[0].finger: needs a top-level hand section"

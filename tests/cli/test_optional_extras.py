@@ -19,6 +19,7 @@ def test_plot_without_its_extra_names_the_extra(tmp_path: Path, hidden: str, ext
             f"{str(tmp_path / 'x.png')!r}]))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert out.returncode == 1
-    lines = out.stderr.strip().splitlines()
-    assert len(lines) == 1 and f"pip install 'quasigrasp[{extra}]'" in lines[0], out.stderr
+    assert out.stderr == (f"quasigrasp: error: this needs {hidden}, an optional extra: "
+                          f"pip install 'quasigrasp[{extra}]'\n")
+    assert out.stdout == ""
     assert not (tmp_path / "x.png").exists()

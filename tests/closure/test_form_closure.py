@@ -56,7 +56,10 @@ def test_table1_row(alpha, printed, closed):
     if closed:
         assert r.measure > 0 and r.full_rank and r.rank == 3 and r.certificate is None
     else:
-        assert r.measure == 0.0 and r.certificate is not None
+        assert r.measure == 0.0
+        # a twist the contacts do not prevent: W^T q >= 0, unit
+        assert np.linalg.norm(r.certificate) == pytest.approx(1.0)
+        assert np.all(w.T @ r.certificate >= -1e-9), w.T @ r.certificate
 
 
 @pytest.mark.parametrize(("alpha", "exact"), [(1.06, 0.017), (1.2, 0.298), (1.56, 0.011)])
@@ -85,7 +88,8 @@ def test_table1_threshold_atan_7_4():
     above, below = fc(table1_w(t + 1e-4)), fc(table1_w(t - 1e-4))
     assert above.form_closure and above.measure > 0
     assert not below.form_closure and below.measure == 0.0
-    assert below.certificate is not None
+    q = below.certificate
+    assert np.linalg.norm(q) == pytest.approx(1.0) and np.all(table1_w(t - 1e-4).T @ q >= -1e-9)
 
 
 def test_table1_maximum_near_1_2():
@@ -101,9 +105,10 @@ def test_reuleaux_planar_at_most_3_contacts_never_form_closure():
         n_c = 1 + k % 3
         mode = ("random", "centroid")[k % 2]
         p, n = rg.random_contacts(rng, n_c, 2, mode)
-        r = form_closure(qg.Grasp.planar(p, n, external_wrench=[0, 0, 0]))
+        g = qg.Grasp.planar(p, n, external_wrench=[0, 0, 0])
+        r = form_closure(g)
         assert not r.form_closure and r.measure == 0.0
-        assert r.certificate is not None
+        _check_certificate(g, r)
 
 
 def test_somoff_spatial_at_most_6_contacts_never_form_closure():
@@ -112,9 +117,10 @@ def test_somoff_spatial_at_most_6_contacts_never_form_closure():
         n_c = 1 + k % 6
         mode = ("random", "centroid")[k % 2]
         p, n = rg.random_contacts(rng, n_c, 3, mode)
-        r = form_closure(qg.Grasp.spatial(p, n, external_wrench=np.zeros(6)))
+        g = qg.Grasp.spatial(p, n, external_wrench=np.zeros(6))
+        r = form_closure(g)
         assert not r.form_closure and r.measure == 0.0
-        assert r.certificate is not None
+        _check_certificate(g, r)
 
 
 def test_four_planar_contacts_can_have_form_closure():
@@ -124,7 +130,10 @@ def test_four_planar_contacts_can_have_form_closure():
     pts = [[-1.0, -1.0], [1.0, 1.0], [-2.0, -0.5], [2.0, 0.5]]
     nrm = [[0, 1], [0, -1], [1, 0], [-1, 0]]
     r = form_closure(qg.Grasp.planar(pts, nrm, external_wrench=[0, 0, 0]))
-    assert r.form_closure and r.measure > 0.1
+    # W = [(0, 1, -1), (0, -1, -1), (1, 0, 0.5), (-1, 0, 0.5)]: W c = 0 gives c1 = c2, c3 = c4 = 2 c1;
+    # the null vector (0.5, 0.5, 1, 1) in the box c <= 1 has smallest entry d = 0.5
+    assert r.form_closure and r.measure == pytest.approx(0.5, abs=1e-9)
+    np.testing.assert_allclose(r.null_intensities, [0.5, 0.5, 1.0, 1.0], atol=1e-9)
     assert rg.hull_margin(rg.wrench_matrix(np.array(pts, float), np.array(nrm, float))) > 0
 
 
@@ -189,7 +198,7 @@ def _cross_check(dim: int, seed: int, count: int) -> tuple[int, int, int]:
             n_closed += 1
         else:
             n_open += 1
-            assert r.certificate is not None
+            _check_certificate(g, r)
     return n_closed, n_open, n_skipped
 
 
@@ -224,7 +233,8 @@ def test_two_opposing_fingers_lp_positive_but_no_form_closure():
     assert not r.form_closure and r.measure == 0.0
     assert not r.full_rank and r.rank == 1
     q = r.certificate
-    assert q is not None and np.linalg.norm(q) > 0
+    # W^T q = (q_x, -q_x) >= 0 forces q_x = 0: the unprevented twists are (0, vy, w), here a unit one
+    assert q[0] == pytest.approx(0.0, abs=1e-12) and np.linalg.norm(q) == pytest.approx(1.0)
     assert np.all(g.wrench_matrix.T @ q >= -1e-9)
 
 
@@ -267,10 +277,11 @@ def test_spatial_rank_deficient(kind):
         rank_max = 3
     g = qg.Grasp.spatial(pts, nrm, external_wrench=np.zeros(6))
     r = form_closure(g)
-    assert r.rank <= rank_max and not r.full_rank
+    # coplanar normals (n_z = 0): the f_z row is zero, rank 5; normals along +-z: f_x, f_y, m_z rows are zero, rank 3
+    assert r.rank == rank_max and not r.full_rank
     assert not r.form_closure and r.measure == 0.0
     q = r.certificate
-    assert q is not None and np.linalg.norm(q) > 0.5
+    assert np.linalg.norm(q) == pytest.approx(1.0)
     assert np.all(g.wrench_matrix.T @ q >= -1e-9)
 
 

@@ -83,7 +83,12 @@ def test_table2_family_outside_is_force_closure(a):
 def test_theorem3_independent_of_size_of_g_ext(a, g):
     answers = {strong_force_closure(table2(a, g=tuple(s * x for x in g))).strong_force_closure
                for s in (1e-3, 1.0, 50.0, 1e4)}
-    assert len(answers) == 1
+    # the answer Theorem 3 gives, decided independently (scipy): contact 1 alone carries f_y (c_1 = -g_y must
+    # be >= 0); the null vector (0, (1 + a)/2, (1 - a)/2, 1) is nonnegative iff |a| <= 1 and must cover
+    # every negative entry of c_row
+    expected = _independent_theorem3(table2(a, g).wrench_matrix, np.array(g))
+    assert expected is not None
+    assert answers == {expected}
 
 
 def test_theorem3_holds_when_the_printed_lp_is_infeasible():

@@ -49,6 +49,7 @@ def test_motion_status_does_not_depend_on_engine_and_matches_scipy() -> None:
 
 def test_closure_does_not_depend_on_engine() -> None:
     draws = gen.mixture(802, 600)
+    seen = {"form": 0, "not form": 0, "strong force": 0, "lp feasible": 0, "lp infeasible": 0}
     for k, d in enumerate(draws):
         g = d.grasp()
         ff, fs = qg.form_closure(g, engine="fast"), qg.form_closure(g, engine="highs")
@@ -61,6 +62,12 @@ def test_closure_does_not_depend_on_engine() -> None:
         assert sf.lp_feasible == ss.lp_feasible, k
         if sf.lp_feasible:
             assert sf.objective == pytest.approx(ss.objective, abs=1e-7), k
+        seen["form" if ff.form_closure else "not form"] += 1
+        seen["strong force"] += sf.strong_force_closure
+        seen["lp feasible" if sf.lp_feasible else "lp infeasible"] += 1
+    # both answers of each question are compared, many times (strong force closure is rare in this draw)
+    assert min(seen["form"], seen["not form"], seen["lp feasible"], seen["lp infeasible"]) >= 100, seen
+    assert seen["strong force"] >= 1, seen
 
 
 def test_batch_kernels_on_both_engines() -> None:
@@ -109,7 +116,7 @@ def test_batch_mass_matrix_gives_the_per_grasp_kinetic_energy_tie_break() -> Non
                                 gravity=qg.Gravity(rng.uniform(0.5, 3.0), rot @ com, rot @ np.array([0.0, -9.81]),
                                                    inertia=float(rng.uniform(0.05, 2.0))))
         r = qg.predict_motion(grasp)
-        assert r.status is qg.MotionStatus.INDETERMINATE and r.tie_break == "least_kinetic_energy"
+        assert r.status is qg.MotionStatus.INDETERMINATE and r.velocity_tie_break == "least_kinetic_energy"
         ws.append(grasp.wrench_matrix)
         gs.append(grasp.external_wrench)
         bs.append(grasp.hand_normal_velocity)

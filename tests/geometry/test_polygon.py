@@ -247,7 +247,9 @@ def test_random_polygon_is_reproducible_and_valid():
     a = random_convex_polygon(np.random.default_rng(7), 8, radius=3.0)
     b = random_convex_polygon(np.random.default_rng(7), 8, radius=3.0)
     np.testing.assert_array_equal(a.vertices, b.vertices)
-    assert a.n_vertices == 8 and a.area > 0
+    x, y = a.vertices[:, 0], a.vertices[:, 1]
+    shoelace = 0.5 * float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))  # > 0: counter-clockwise
+    assert a.n_vertices == 8 and shoelace > 0 and a.area == pytest.approx(shoelace, rel=1e-12)
     assert np.all(np.linalg.norm(a.vertices, axis=1) <= 3.0 + 1e-12)
     with pytest.raises(GraspInputError) as info:
         random_convex_polygon(np.random.default_rng(0), 2)

@@ -133,4 +133,7 @@ def test_moved_object_pose():
     assert [c.body for c in cs] == ["fingertip", "palm", "palm"]
     g = grasp_from_contacts(SQUARE, (0.0, 0.5, math.pi / 2), cs, hand, theta, mass=1.0)
     np.testing.assert_allclose(g.wrench_matrix, [[-1, 0, 0], [0, 1, 1], [0, 0.5, -0.5]], atol=1e-12)
-    assert isinstance(replace(cs[0].contact, gap=0.0).gap, float)
+    # but other features touch: turned by +90 degrees, the square's own bottom edge (edge 0) faces +x (the
+    # fingertip) and its left edge (edge 3, vertices 3 and 0) lies on the palm
+    assert [(c.contact.kind, c.contact.feature) for c in cs] == [("edge", 0), ("edge", 3), ("edge", 3)]
+    assert replace(cs[0].contact, gap=0.0).gap == 0.0

@@ -255,10 +255,13 @@ def test_form_closure_measure_known_grasp() -> None:
         return LinearProgram([0, 0, 0, 0, -1.0], a, np.zeros(7),
                              [0, 0, 0, *[np.inf] * 4], np.zeros(5), [1, 1, 1, 1, np.inf])
 
-    for alpha, closure in [(0.9, False), (1.3, True), (1.5, True), (np.pi / 2, False)]:
+    # d of Table I: 0.267 at 1.3 and 0.071 at 1.5 (printed and exact to 3 digits); 0 outside the range
+    # (at pi/2 the fourth contact's normal (0, -1) makes the null vector's first entry 0)
+    for alpha, closure, d in [(0.9, False, 0.0), (1.3, True, 0.267), (1.5, True, 0.071), (np.pi / 2, False, 0.0)]:
         f = check_against_highs(lp(alpha))
         assert f.optimal
         assert (-f.objective > 1e-9) is closure, (alpha, f.objective)
+        assert -f.objective == pytest.approx(d, abs=5e-4), (alpha, f.objective)
 
 
 # --------------------------------------------------------------------------- classics
@@ -331,9 +334,10 @@ def test_trivial_shapes() -> None:
                       col_lower=[1, 1], col_upper=[1, 1])
     f = check_against_highs(p)
     assert f.optimal and f.objective == 2.0
-    # free variable equal to a free row
+    # free variable equal to a free row: zero cost, every x is optimal
     p = LinearProgram([0.0], [[1.0]])
-    assert check_against_highs(p).optimal
+    f = check_against_highs(p)
+    assert f.optimal and f.objective == 0.0
 
 
 def test_engine_registered_and_basis() -> None:
@@ -429,7 +433,7 @@ def test_batch_broadcasting() -> None:
         assert r.status[k] == {LPStatus.OPTIMAL: 0, LPStatus.UNBOUNDED: 2}[s.status]
         if s.optimal:
             assert r.objective[k] == pytest.approx(s.objective, abs=1e-12)
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"^solve_fast_batch: c must be \(B, n\) when A is \(m, n\)$"):
         solve_fast_batch(np.zeros(3), np.zeros((2, 3)))
 
 

@@ -52,7 +52,8 @@ def test_three_collinear_floor_contacts_intensity_ranges_by_hand(xc, lower, uppe
     m = qg.predict_motion(g)
     fa = force_indeterminacy(g, m)
     assert fa.unique is False
-    assert fa.null_dimension >= 1
+    # W = [(0, 1, -1), (0, 1, 0), (0, 1, 1)] has rank 2: a one-dimensional null space (1, -2, 1)
+    assert fa.null_dimension == 1
     np.testing.assert_allclose(fa.lower, WEIGHT * np.array(lower), atol=1e-9 * WEIGHT)
     np.testing.assert_allclose(fa.upper, WEIGHT * np.array(upper), atol=1e-9 * WEIGHT)
     assert np.all(fa.lower - 1e-9 <= m.contact_forces) and np.all(m.contact_forces <= fa.upper + 1e-9)
@@ -72,15 +73,19 @@ def test_two_floor_contacts_forces_unique_even_though_velocity_is_not():
     g = qg.Grasp.planar([[-1, 0], [1, 0]], [[0, 1]] * 2, gravity=qg.Gravity(MASS, [0.3, 1], [0, -G0]))
     m = qg.predict_motion(g)
     assert m.status.value == "indeterminate"
-    assert m.active_independent is True  # Corollary 5.3
+    assert m.active_contacts_independent is True  # Corollary 5.3
     assert force_indeterminacy(g, m).unique is True
+    # moments about the COM (0.3 from the middle, supports 1 away): c1 = W (1 - 0.3) / 2, c2 = W (1 + 0.3) / 2
+    np.testing.assert_allclose(m.contact_forces, [WEIGHT * 0.35, WEIGHT * 0.65], rtol=1e-9)
 
 
 def test_force_indeterminacy_has_no_answer_without_equilibrium():
     g = qg.Grasp.planar([[-1, 0], [1, 0]], [[0, 1]] * 2, gravity=qg.Gravity(MASS, [0, 1], [-1.0, -G0]))
     m = qg.predict_motion(g)
     assert m.status.value == "unstable"
-    assert force_indeterminacy(g, m).unique is None
+    fa = force_indeterminacy(g, m)
+    assert fa.unique is None  # the floor cannot balance the sideways pull (-1, 0): no intensities at all
+    assert m.contact_forces is None
 
 
 def test_random_zero_hand_velocity_intensity_ranges_match_scipy():
@@ -197,7 +202,7 @@ def test_random_square_first_order_stable_sensitivities():
 def test_no_sensitivity_for_indeterminate_motion():
     g = floor3(0.0)
     s = motion_sensitivity(g, qg.predict_motion(g))
-    assert not s.valid and s.velocity_per_hand_velocity is None
+    assert not s.valid and s.velocity_per_hand_velocity is None and s.force_per_external_wrench is None
 
 
 @HYP

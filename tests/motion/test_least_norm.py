@@ -25,6 +25,7 @@ def test_nnls_matches_scipy_on_random_and_rank_deficient() -> None:
 
 def test_least_distance_point_is_feasible_and_minimal() -> None:
     rng = np.random.default_rng(2)
+    infeasible = 0
     for _ in range(500):
         m, k = int(rng.integers(1, 8)), int(rng.integers(1, 5))
         e = rng.normal(size=(m, k))
@@ -33,11 +34,14 @@ def test_least_distance_point_is_feasible_and_minimal() -> None:
         ref = so.linprog(np.zeros(k), A_ub=-e, b_ub=-f, bounds=[(None, None)] * k, method="highs")
         if w is None:
             assert ref.status == 2  # infeasible
+            infeasible += 1
             continue
+        assert ref.status == 0  # a point is returned exactly when {E w >= f} is not empty
         assert np.all(e @ w >= f - 1e-8)
         cons = [{"type": "ineq", "fun": lambda v, e=e, f=f: e @ v - f, "jac": lambda v, e=e: e}]
         qp = so.minimize(lambda v: v @ v, ref.x, jac=lambda v: 2 * v, method="SLSQP", constraints=cons)
         assert w @ w <= qp.fun * (1 + 1e-6) + 1e-6
+    assert 50 <= infeasible <= 450, infeasible  # both answers occur often
 
 
 def test_least_norm_on_face_with_equalities_and_metric() -> None:

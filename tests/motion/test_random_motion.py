@@ -60,8 +60,11 @@ def test_status_counts_all_four_statuses_occur_often():
 
 def test_constructed_draws_get_their_known_answer():
     draws, results = mixture()
+    checked = collections.Counter()
     for d, m in zip(draws, results, strict=True):
+        checked["stable" if d.kind == "stable" else m.status.value] += 1
         if d.expected is not None:
+            checked["expected"] += 1
             assert m.status.value == d.expected, (d.kind, d.dim, d.n_c)
         s = scale_of(d, m)
         if d.kind == "stable":  # strictly complementary by construction: q0 and c0 are the answer
@@ -78,6 +81,8 @@ def test_constructed_draws_get_their_known_answer():
             assert t is not None
             assert np.all(d.w.T @ t >= -1e-8)
             assert d.g @ t > 1e-9
+    # every branch above ran on many draws
+    assert min(checked["expected"], checked["stable"], checked[INF], checked[UNS]) >= 200, checked
 
 
 def test_optimal_outcomes_duality_complementarity_equilibrium_kinematics():
@@ -250,7 +255,7 @@ def test_indeterminate_velocity_is_the_least_norm_point_of_the_optimal_face():
         d = gen.random_draw(rng, "indeterminate", dim=2 + i % 2, zero_b=i % 6 == 0)
         m = qg.predict_motion(d.grasp())
         assert m.status.value == IND
-        assert m.tie_break == "least_norm"
+        assert m.velocity_tie_break == "least_norm"
         done += check_tie_break(d.w, d.g, d.b, m, np.eye(d.n_q))
     assert done >= 110
 
@@ -277,7 +282,7 @@ def test_indeterminate_velocity_is_the_least_kinetic_energy_point_when_inertia_i
         np.testing.assert_allclose(grasp.external_wrench, d.g, atol=1e-9 * (1 + np.abs(d.g).max()))
         m = qg.predict_motion(grasp)
         assert m.status.value == IND
-        assert m.tie_break == "least_kinetic_energy"
+        assert m.velocity_tie_break == "least_kinetic_energy"
         metric = mass_matrix(mass, com, inertia)
         np.testing.assert_allclose(grasp.mass_matrix, metric, rtol=1e-9, atol=1e-12)
         done += check_tie_break(d.w, d.g, d.b, m, metric)

@@ -338,12 +338,22 @@ def test_units_mm_kn_vs_m_n_planar(case, status):
     base = qg.predict_motion(planar_in_units(case, 1.0, 1.0))
     scaled = qg.predict_motion(planar_in_units(case, L, F))
     assert base.status.value == scaled.status.value == status
-    if base.object_velocity is not None:
+    if status in (FOS, IND):
+        # by hand, in metres and newtons: the wall finger pushes at 0.25 (uphill, or on the level floor where
+        # 0.25 is the least-norm speed), or the box rests in the corner; forces of (5) or the level floor's
+        speed = 0.0 if case == "corner" else 0.25
+        np.testing.assert_allclose(base.object_velocity, [speed, 0.0, 0.0], atol=1e-9)
+        forces = [WEIGHT / 2, WEIGHT / 2, 0.0] if case == "level_push" else corner_forces(0.4)
+        np.testing.assert_allclose(base.contact_forces, forces, rtol=1e-9, atol=1e-9 * WEIGHT)
         np.testing.assert_allclose(scaled.object_velocity[:2], L * base.object_velocity[:2], rtol=1e-9, atol=1e-9)
         np.testing.assert_allclose(scaled.object_velocity[2], base.object_velocity[2], rtol=1e-9, atol=1e-12)
         np.testing.assert_allclose(scaled.contact_forces, F * base.contact_forces, rtol=1e-9, atol=1e-12 * F)
-    if base.unstable_twist is not None:
-        assert scaled.unstable_twist is not None
+    elif status == UNS:  # in both units: a kinematically feasible twist that lowers the potential energy
+        check_descent(planar_in_units(case, 1.0, 1.0), base)
+        check_descent(planar_in_units(case, L, F), scaled)
+    else:  # in both units: intensities that the two approaching fingers would have to exceed without bound
+        check_crushing(planar_in_units(case, 1.0, 1.0), base)
+        check_crushing(planar_in_units(case, L, F), scaled)
 
 
 @pytest.mark.parametrize("with_finger", [False, True])
@@ -378,10 +388,21 @@ def fingers_on_floor(theta: float) -> qg.Grasp:
     return qg.Grasp.planar(pts, nrm, gravity=qg.Gravity(MASS, rot @ [0, 1], rot @ [0, -G0]), hand_velocity=hand)
 
 
+def check_fingers_on_floor(m: qg.MotionResult) -> None:
+    """b = 0: the box stays put (the fingers pin vx, the floor vy and w); the floor carries the weight
+    evenly (COM midway); the opposing fingers press equally (c1 = c2, any size: their sum is not fixed)."""
+    assert m.status.value == FOS
+    np.testing.assert_allclose(m.object_velocity, 0.0, atol=1e-12)
+    np.testing.assert_allclose(m.contact_forces[2:], [WEIGHT / 2, WEIGHT / 2], rtol=1e-9)
+    assert m.contact_forces[0] == pytest.approx(m.contact_forces[1], abs=1e-9 * WEIGHT)
+    assert m.contact_modes == ("maintained",) * 4
+    assert m.power == pytest.approx(0.0, abs=1e-12) and m.hand_power == pytest.approx(0.0, abs=1e-12)
+
+
 def test_tangential_finger_motion_is_first_order_stable_in_an_axis_aligned_frame():
-    assert qg.predict_motion(fingers_on_floor(0.0)).status.value == FOS
+    check_fingers_on_floor(qg.predict_motion(fingers_on_floor(0.0)))
 
 
 @pytest.mark.parametrize("theta", [0.2, 0.3])
 def test_tangential_finger_motion_status_does_not_depend_on_the_frame(theta):
-    assert qg.predict_motion(fingers_on_floor(theta)).status.value == FOS
+    check_fingers_on_floor(qg.predict_motion(fingers_on_floor(theta)))

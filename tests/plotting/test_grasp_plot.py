@@ -13,8 +13,8 @@ from PIL import Image
 import quasigrasp as qg
 from quasigrasp.geometry.polygon import ConvexPolygon
 from quasigrasp.motion import MotionResult, MotionStatus
-from quasigrasp.paper import figure_five
-from quasigrasp.plotting import PlotData, instantaneous_center, plot_grasp, save_grasp_plot, velocity_field
+from quasigrasp.plotting import instantaneous_center, plot_grasp, save_grasp_plot, velocity_field
+from quasigrasp.reproduction.paper import figure_five
 
 BOX = ConvexPolygon([[0, 0], [1, 0], [1, 1], [0, 1]])
 
@@ -66,8 +66,8 @@ def test_figure_five_free_direction_icr_at_the_normals_intersection() -> None:
     # least-kinetic-energy velocity is zero: nothing but the free direction is drawn
     assert data.icr is None and data.translation_direction is None
     np.testing.assert_allclose(data.center_of_mass, [0.0, 0.5])
-    gv = data.gravity_vector
-    assert gv is not None and gv[0] == 0.0 and gv[1] < 0.0
+    # the weight (0, -9.81) drawn straight down from the COM, as long as the longest force arrow
+    np.testing.assert_allclose(data.gravity_vector, [0.0, -data.arrow_length], rtol=1e-12, atol=1e-15)
 
 
 def test_unstable_grasp_draws_its_falling_twist() -> None:
@@ -79,7 +79,10 @@ def test_unstable_grasp_draws_its_falling_twist() -> None:
     t = m.unstable_twist
     np.testing.assert_allclose(data.icr, [-t[1] / t[2], t[0] / t[2]])
     np.testing.assert_allclose(data.icr, [0.0, 1.0], atol=1e-9)  # it falls rotating about the COR
-    assert data.field_vectors is not None
+    # the field is the falling twist's: v + w z x (p - r), r = the origin
+    p = data.field_points
+    expected = np.column_stack([t[0] - t[2] * p[:, 1], t[1] + t[2] * p[:, 0]])
+    np.testing.assert_allclose(data.field_vectors, expected, rtol=1e-12, atol=1e-12)
 
 
 def test_arrow_lengths_are_proportional_to_contact_forces() -> None:
@@ -132,14 +135,15 @@ def test_matrix_only_grasp_still_plots(tmp_path: Path) -> None:
     g = qg.Grasp.from_matrices([[0, 0, 1], [1, 1, 0], [-1, 0, 1.75]], [0, -1, 0])
     data = save_grasp_plot(g, tmp_path / "m.png", qg.predict_motion(g))
     assert data.arrow_bases.shape == (0, 2) and data.outline is None
-    assert (tmp_path / "m.png").stat().st_size > 0
+    with Image.open(tmp_path / "m.png") as im:
+        assert im.format == "PNG" and im.size == (768, 720)  # the 6.4 x 6 in default figure at 120 dpi
 
 
 def test_png_is_a_valid_image_of_the_requested_size(tmp_path: Path) -> None:
     g = figure_five(0.0)
     out = tmp_path / "fig5.png"
     data = save_grasp_plot(g, out, qg.predict_motion(g), title="Fig. 5", dpi=50, figsize=(4.0, 3.0))
-    assert isinstance(data, PlotData) and data.title.startswith("Fig. 5")
+    assert data.title == "Fig. 5: indeterminate" and data.status == "indeterminate"
     with Image.open(out) as im:
         im.verify()
     with Image.open(out) as im:
@@ -180,7 +184,14 @@ def test_spatial_predicted_motion_plots() -> None:
     assert m.status is MotionStatus.UNSTABLE  # centre of mass outside the support triangle
     data = plot_grasp(g, m)
     assert data.twist_kind == "unstable_twist" and data.status == "unstable"
-    assert data.angular_velocity is not None and np.linalg.norm(data.angular_velocity) > 0
+    t = m.unstable_twist
+    np.testing.assert_allclose(data.linear_velocity, t[:3])
+    np.testing.assert_allclose(data.angular_velocity, t[3:])
+    # the drawn twist tips the object over: it keeps every contact (W^T t >= 0) and lowers the COM
+    w = np.array([[0, 0, 1, 0, 0, 0], [0, 0, 1, 0, -1, 0], [0, 0, 1, 1, 0, 0]], float).T  # (n, p x n), n = z
+    assert np.all(w.T @ t >= -1e-9), w.T @ t
+    com_velocity = t[:3] + np.cross(t[3:], [2.0, 2.0, 0.5])
+    assert com_velocity[2] < -1e-3 * np.linalg.norm(t)
     with pytest.raises(qg.GraspInputError, match=r"^polygon:"):
         plot_grasp(g, polygon=BOX)
 
@@ -193,7 +204,7 @@ def test_bad_arguments_name_the_field() -> None:
 
 
 def test_importing_quasigrasp_does_not_import_matplotlib() -> None:
-    code = ("import sys, quasigrasp, quasigrasp.cli, quasigrasp.plotting, quasigrasp.commands.plot\n"
+    code = ("import sys, quasigrasp, quasigrasp.cli, quasigrasp.plotting, quasigrasp.cli.commands.plot\n"
             "assert 'matplotlib' not in sys.modules, 'matplotlib imported'\n"
             "quasigrasp.plotting.plot_grasp\n"
             "assert 'matplotlib' in sys.modules\n")

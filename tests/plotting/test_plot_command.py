@@ -10,7 +10,7 @@ from PIL import Image
 
 import quasigrasp as qg
 from quasigrasp.cli import main
-from quasigrasp.paper import figure_five
+from quasigrasp.reproduction.paper import figure_five
 
 
 def run(args: list[str], capsys: pytest.CaptureFixture[str]) -> tuple[int, str, str]:
@@ -30,10 +30,10 @@ def test_plot_writes_png_and_says_so(fig5_file: str, tmp_path: Path, capsys: pyt
     out_png = tmp_path / "grasp.png"
     code, out, err = run(["plot", fig5_file, "-o", str(out_png), "--dpi", "40"], capsys)
     assert code == 0, err
-    assert out.count("\n") == 1 and str(out_png) in out
-    assert "indeterminate" in out and "(0, 1)" in out  # the free direction's ICR
+    # Fig. 5: at rest (least-kinetic-energy q_dot = 0), free to turn about the normals' intersection (0, 1)
+    assert out == f"wrote {out_png}: status indeterminate; at rest; free-direction ICR (0, 1)\n"
     with Image.open(out_png) as im:
-        assert im.format == "PNG" and im.size[0] > 50
+        assert im.format == "PNG" and im.size == (256, 240)  # the 6.4 x 6 in figure at 40 dpi
 
 
 def test_plot_unstable_reports_icr(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
@@ -41,14 +41,15 @@ def test_plot_unstable_reports_icr(tmp_path: Path, capsys: pytest.CaptureFixture
     qg.save_grasp(figure_five(0.2), path)
     code, out, err = run(["plot", str(path), "-o", str(tmp_path / "g.svg")], capsys)
     assert code == 0, err
-    assert "unstable" in out and "ICR (0, 1)" in out
+    # the COM beside the normals' intersection: it falls turning about that point
+    assert out == f"wrote {tmp_path / 'g.svg'}: status unstable; falling motion ICR (0, 1)\n"
     assert (tmp_path / "g.svg").read_text().lstrip().startswith("<?xml")
 
 
 def test_no_motion(fig5_file: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     code, out, err = run(["plot", fig5_file, "-o", str(tmp_path / "n.png"), "--no-motion", "--dpi", "30"], capsys)
     assert code == 0, err
-    assert "not predicted" in out and "ICR" not in out
+    assert out == f"wrote {tmp_path / 'n.png'}: status not predicted (--no-motion)\n"
     assert (tmp_path / "n.png").exists()
 
 
@@ -58,7 +59,7 @@ def test_bad_grasp_file_is_one_line_exit_2(tmp_path: Path, capsys: pytest.Captur
                                "external_wrench": [0, -1, 0]}))
     code, out, err = run(["plot", str(bad), "-o", str(tmp_path / "b.png")], capsys)
     assert code == 2 and out == ""
-    assert err.count("\n") == 1 and "normal" in err and "Traceback" not in err
+    assert err == "quasigrasp: error: contacts[0].normal: is zero\n"
     assert not (tmp_path / "b.png").exists()
 
 
@@ -66,12 +67,11 @@ def test_bad_output_suffix_names_the_option(fig5_file: str, tmp_path: Path,
                                              capsys: pytest.CaptureFixture[str]) -> None:
     code, out, err = run(["plot", fig5_file, "-o", str(tmp_path / "g.jpg")], capsys)
     assert out == ""
-    assert code == 2 and err.count("\n") == 1
-    assert "-o: unsupported suffix" in err
+    assert code == 2 and err == "quasigrasp: error: -o: unsupported suffix '.jpg' (use .png, .svg or .pdf)\n"
     code, _, err = run(["plot", fig5_file, "-o", str(tmp_path / "missing" / "g.png")], capsys)
-    assert code == 2 and "-o:" in err and err.count("\n") == 1
+    assert code == 2 and err == f"quasigrasp: error: -o: directory '{tmp_path / 'missing'}' does not exist\n"
 
 
 def test_missing_output_option_is_a_usage_error(fig5_file: str, capsys: pytest.CaptureFixture[str]) -> None:
     code, _, err = run(["plot", fig5_file], capsys)
-    assert code == 2 and err.count("\n") == 1
+    assert code == 2 and err == "quasigrasp: error: Missing option '-o' / '--output'. (see 'quasigrasp plot --help')\n"

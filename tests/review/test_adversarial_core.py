@@ -21,7 +21,7 @@ import quasigrasp as qg
 from quasigrasp.batch_kernels import form_closure_batch, predict_motion_batch, strong_force_closure_batch
 from quasigrasp.motion.forces import force_indeterminacy
 from quasigrasp.motion.sensitivity import motion_sensitivity
-from quasigrasp.paper import TABLE_TWO, figure_five, figure_four, table_one_grasp, table_two_grasp
+from quasigrasp.reproduction.paper import TABLE_TWO, figure_five, figure_four, table_one_grasp, table_two_grasp
 
 FREE = (None, None)
 
@@ -158,7 +158,7 @@ def test_indeterminate_tie_break_is_least_norm_or_least_energy(dim, seed):
             continue
         checked += 1
         metric = g.mass_matrix if inert is not None else np.eye(g.n_q)
-        assert m.tie_break == ("least_kinetic_energy" if inert is not None else "least_norm")
+        assert m.velocity_tie_break == ("least_kinetic_energy" if inert is not None else "least_norm")
         check_kkt(g, m)
         best = _least_metric_optimal(g, metric)
         q = m.object_velocity
@@ -247,6 +247,7 @@ def test_form_closure_grasp_follows_a_rigid_hand_motion(dim, n_c):
 
 def test_matrix_form_equals_contact_form():
     rng = np.random.default_rng(50)
+    compared = 0
     for _ in range(40):
         dim = 2 if rng.random() < 0.6 else 3
         pts, nrm, hv, com, acc, _ = random_integer_grasp(rng, dim)
@@ -254,11 +255,15 @@ def test_matrix_form_equals_contact_form():
         gm = qg.Grasp.from_matrices(g.wrench_matrix, g.external_wrench, g.hand_normal_velocity)
         m, mm = qg.predict_motion(g), qg.predict_motion(gm)
         assert m.status == mm.status
-        if m.object_velocity is not None and m.status.value == "first_order_stable":
+        if m.status.value in ("first_order_stable", "indeterminate"):
+            # the same LP and, without inertia, the same least-norm tie-break: the same q_dot
+            assert m.velocity_tie_break == mm.velocity_tie_break
             np.testing.assert_allclose(m.object_velocity, mm.object_velocity, atol=1e-8)
+            compared += 1
         assert qg.form_closure(g).form_closure == qg.form_closure(gm).form_closure
         assert (qg.strong_force_closure(g, per_contact=False).strong_force_closure
                 == qg.strong_force_closure(gm, per_contact=False).strong_force_closure)
+    assert compared >= 10, compared
 
 
 # ----------------------------------------------------------------------------- paper examples
@@ -298,28 +303,54 @@ def test_figures_four_and_five():
     assert m5.status.value == "indeterminate"
     np.testing.assert_allclose(m5.object_velocity, 0, atol=1e-12)
     for off in (0.1, -1e-3):
-        assert qg.predict_motion(figure_five(off)).status.value == "unstable"
-        assert qg.classical_motion(figure_five(off)).status.value == "unstable"
+        g5 = figure_five(off)
+        m5 = qg.predict_motion(g5)
+        assert m5.status.value == "unstable"
+        # a feasible twist (W^T t >= 0 gives t_y >= 0) that lowers the potential energy 9.81 (t_y - off t_w):
+        # that needs t_w of the sign of -off (the COM swings back under the normals' intersection, and down)
+        t = m5.unstable_twist
+        assert np.all(g5.wrench_matrix.T @ t >= -1e-12), g5.wrench_matrix.T @ t
+        assert -(g5.external_wrench @ t) < 0
+        assert np.sign(t[2]) == -np.sign(off)
+        assert qg.classical_motion(g5).status.value == "unstable"
 
 
 # ----------------------------------------------------------------------------- small degenerate cases
 def test_single_contact_and_crushing():
     one = qg.Grasp.planar([[0, 0]], [[0, 1]], external_wrench=[0, -1, 0])
-    assert qg.predict_motion(one).status.value == "indeterminate"  # may spin about the contact
+    m = qg.predict_motion(one)
+    assert m.status.value == "indeterminate"  # may spin about the contact, or slide
+    # the contact carries the unit weight; q_y = 0 is forced, vx and w are free (least norm: 0)
+    np.testing.assert_allclose(m.contact_forces, [1.0], atol=1e-12)
+    np.testing.assert_allclose(m.object_velocity, 0.0, atol=1e-12)
+    assert m.free_dimension == 2
+    np.testing.assert_allclose(np.abs(m.free_directions), [[1, 0], [0, 0], [0, 1]], atol=1e-12)
     off = qg.Grasp.planar([[0, 0]], [[0, 1]], external_wrench=[0, -1, 0.5])
-    assert qg.predict_motion(off).status.value == "unstable"
+    m = qg.predict_motion(off)
+    assert m.status.value == "unstable"  # the contact has no moment arm: nothing balances the moment 0.5
+    t = m.unstable_twist
+    assert t[1] >= -1e-12 and -(off.external_wrench @ t) < -1e-9  # keeps the contact, lowers the energy
     up = qg.Grasp.spatial([[0, 0, 0]], [[0, 0, 1]], external_wrench=[0, 0, -1, 0, 0, 0])
-    assert qg.predict_motion(up).status.value == "indeterminate"
+    m = qg.predict_motion(up)
+    assert m.status.value == "indeterminate" and m.free_dimension == 5  # only v_z is fixed
+    np.testing.assert_allclose(m.contact_forces, [1.0], atol=1e-12)
+    np.testing.assert_allclose(m.object_velocity, 0.0, atol=1e-12)
     pinch = qg.Grasp.planar([[-1, 0], [1, 0]], [[1, 0], [-1, 0]], external_wrench=[0, 0, 0],
                             hand_velocity=[[0.1, 0], [-0.1, 0]])
     m = qg.predict_motion(pinch)
     assert m.status.value == "infeasible"
-    assert m.crushing_intensities is not None and m.crushing_intensities.min() > 0
+    # W c = 0 for W = [(1, 0, 0), (-1, 0, 0)]: c1 = c2; (J theta_dot)^T c = 0.1 (c1 + c2) > 0
+    c = m.crushing_intensities
+    np.testing.assert_allclose(c / c.max(), [1.0, 1.0], atol=1e-12)
     assert qg.classical_motion(pinch).status.value == "infeasible"
     # the same point, opposite normals: squeezable, not form closure
     same = qg.Grasp.planar([[0, 0], [0, 0]], [[0, 1], [0, -1]], external_wrench=[0, -1, 0])
     assert not qg.form_closure(same).form_closure
-    assert qg.strong_force_closure(same).strong_force_closure
+    s = qg.strong_force_closure(same)
+    assert s.strong_force_closure and s.squeezable.tolist() == [True, True]
+    # c_row = -W^+ g_ext = (0.5, -0.5): the lower finger's pull is undone by squeezing along (1, 1)
+    np.testing.assert_allclose(s.row_intensities, [0.5, -0.5], atol=1e-12)
+    np.testing.assert_allclose(s.null_intensities, [1.0, 1.0], atol=1e-9)
 
 
 def test_duplicated_contacts_change_nothing_but_force_uniqueness():
@@ -362,7 +393,7 @@ def test_least_kinetic_energy_single_contact_analytic_and_unit_invariant():
         g = qg.Grasp.planar([[unit, 0.0]], [[0, 1]], gravity=qg.Gravity(1.0, [0, 0], [0, 0], inertia=0.5 * unit**2),
                             hand_velocity=[[0, unit]])
         m = qg.predict_motion(g)
-        assert m.tie_break == "least_kinetic_energy"
+        assert m.velocity_tie_break == "least_kinetic_energy"
         np.testing.assert_allclose(m.object_velocity, [0, unit / 3, 2 / 3], rtol=1e-9, atol=1e-12 * unit)
 
 

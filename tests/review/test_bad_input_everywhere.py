@@ -1,6 +1,6 @@
 """Review: bad input at every entry point (command line, grasp and scene files, Python API).
 
-The rule (README, SPEC "Bad input", docs/scenes.md): bad input gets a clear error naming the
+The rule (README, docs/scenes.md): bad input gets a clear error naming the
 field -- on the command line ONE line on stderr starting with ``quasigrasp: error: ``, exit
 status 2, nothing on stdout, never a traceback, a hang or a wrong answer; a batch never loses
 its good records because of a bad one; the Python API raises ``GraspInputError`` (a
@@ -15,7 +15,6 @@ from __future__ import annotations
 import copy
 import io
 import json
-import math
 import sys
 import warnings
 from pathlib import Path
@@ -69,7 +68,7 @@ def assert_bad_input(rc, out, lines, field=None):
     assert lines[0].startswith("quasigrasp: error: "), lines
     assert "Traceback" not in lines[0]
     if field is not None:
-        assert lines[0].startswith(f"quasigrasp: error: {field}"), lines
+        assert lines[0].startswith(f"quasigrasp: error: {field}: "), lines
 
 
 def assert_contract(rc, out, lines):
@@ -96,7 +95,8 @@ def api_bad(fn, field):
         warnings.simplefilter("ignore")
         with pytest.raises(GraspInputError) as info:
             fn()
-    assert str(info.value).startswith(field), str(info.value)
+    assert info.value.field == field, str(info.value)
+    assert str(info.value).startswith(field + ": "), str(info.value)
 
 
 def xf(reason):
@@ -150,7 +150,7 @@ ANALYZE_BAD = [
      "contacts[0].jacobian"),
     ("wm_empty", {"wrench_matrix": [], "external_wrench": [0, 0, 0]}, "wrench_matrix"),
     ("wm_3x0", {"wrench_matrix": [[], [], []], "external_wrench": [0, 0, 0]}, "wrench_matrix"),
-    ("wm_zero", {"wrench_matrix": [[0], [0], [0]], "external_wrench": [0, 0, 0]}, "wrench_matrix"),
+    ("wm_zero", {"wrench_matrix": [[0], [0], [0]], "external_wrench": [0, 0, 0]}, "wrench_matrix column 0"),
     ("wm_hnv", dict(GOOD, hand_normal_velocity="x"), "hand_normal_velocity"),
     ("hand_fingers_none", _with(hand={"fingers": None, "joint_angles": [], "joint_velocities": []}), "hand.fingers"),
     ("hand_finger_float", _hand({"point": [0, 0], "normal": [0, 1], "finger": 0.0},
@@ -167,7 +167,7 @@ ANALYZE_BAD = [
                                "joint_angles": [0, 1], "joint_velocities": [0]}), "hand.joint_angles"),
     ("hand_palm_same", _hand({"point": [0, 0], "normal": [0, 1], "finger": "palm"},
                              {"fingers": [], "palm": {"start": [0, 0], "end": [0, 0]},
-                              "joint_angles": [], "joint_velocities": []}), "hand.palm"),
+                              "joint_angles": [], "joint_velocities": []}), "hand.palm.end"),
     ("hand_palm_missing", _hand({"point": [0, 0], "normal": [0, 1], "finger": "palm"},
                                 {"fingers": [], "joint_angles": [], "joint_velocities": []}), "contacts[0].finger"),
     ("finger_without_hand", _with(contacts=[{"point": [0, 0], "normal": [0, 1], "finger": 0}]), "contacts[0].finger"),
@@ -188,11 +188,12 @@ ANALYZE_VIOLATIONS = [
                                 "external_wrench": [0, 0, -1, 0, 0, 0]}, "dimension", marks=xf(
         "dimension 3.0: TypeError from np.zeros(3.0) in io.grasp_from_dict, exit 1")),
     pytest.param("points_1e308", _with(contacts=[{"point": [1e308, 0], "normal": [0, 1]},
-                                                 {"point": [-1e308, 0], "normal": [0, 1]}]), None, marks=xf(
+                                                 {"point": [-1e308, 0], "normal": [0, 1]}]), "contacts[0].point",
+                 marks=xf(
         "finite but huge points: RuntimeWarning overflow then 'internal error: LinAlgError: Matrix is not "
         "positive definite', exit 1 (predict_motion on the normalised grasp)")),
     pytest.param("wm_1e308", {"wrench_matrix": [[1e308], [1e308], [1e308]], "external_wrench": [1e308, 0, 0]},
-                 None, marks=xf("huge wrench matrix: 'internal error: RuntimeError: form-closure LP: solver "
+                 "wrench_matrix", marks=xf("huge wrench matrix: 'internal error: RuntimeError: form-closure LP: solver "
                                 "returned error HiGHS model status Empty', exit 1")),
 ]
 
@@ -211,9 +212,9 @@ def test_analyze_bad_grasp_violations(tmp_path, capsys, name, data, field):
     "(Grasp._from_contacts: its norm overflows to inf and the check says zero): a wrong message")
 def test_huge_normal_message_is_not_zero(tmp_path, capsys):
     p = write(tmp_path, "g.json", _with(contacts=[{"point": [1, 0], "normal": [1e308, 1e308]}]))
-    rc, _out, lines = run_cli(["analyze", p], capsys)
-    assert rc == 2 or rc == 0
-    assert "is zero" not in " ".join(lines)
+    rc, out, lines = run_cli(["analyze", p], capsys)
+    assert_bad_input(rc, out, lines)  # beyond MAX_MAGNITUDE, and said so
+    assert lines == ["quasigrasp: error: contacts[0].normal: contains a number of magnitude above 1e+150"]
 
 
 FILE_BAD = [
@@ -237,7 +238,7 @@ FILE_BAD = [
      "contacts[0].point"),
     ("binary.yaml", "dimension: 2\ncontacts:\n - {point: !!binary aGVsbG8=, normal: [0, 1]}\n"
                     "external_wrench: [0, -1, 0]\n", "contacts[0].point"),
-    ("selfref.yaml", "&a {dimension: 2, contacts: [*a]}\n", "contacts[0]"),
+    ("selfref.yaml", "&a {dimension: 2, contacts: [*a]}\n", "contacts[0].dimension"),  # a contact with grasp keys
     pytest.param("deep.json", "[" * 100000 + "]" * 100000, "file", marks=xf(
         "deeply nested JSON: io.read_grasp_data lets json's RecursionError through: 'internal error: "
         "RecursionError: maximum recursion depth exceeded while decoding a JSON array', exit 1")),
@@ -270,12 +271,21 @@ def test_analyze_yaml_anchors_ok(tmp_path, capsys):
     p = write(tmp_path, "a.yaml", "dimension: 2\ncontacts:\n - {point: &p [-1, 0], normal: &n [0, 1]}\n"
                                   " - {point: [1, 0], normal: *n}\nexternal_wrench: [0, -1, 0]\n")
     rc, out, _lines = run_cli(["analyze", p, "--json"], capsys)
-    assert rc == 0 and json.loads(out)["n_c"] == 2
+    d = json.loads(out)
+    assert rc == 0 and d["n_c"] == 2
+    # the anchored normal is used by both contacts: the floor of BASE, carrying the unit weight evenly
+    assert d["motion"]["status"] == "indeterminate" and d["motion"]["contact_forces"] == pytest.approx([0.5, 0.5])
 
 
-@pytest.mark.parametrize("args", [["--engine", "x"], ["--tie-break", "x"], ["--bogus"]])
-def test_analyze_bad_options(capsys, args):
-    assert_bad_input(*run_cli(["analyze", EXAMPLES / "box_on_floor.json", *args], capsys))
+@pytest.mark.parametrize(("args", "message"), [
+    (["--engine", "x"], "Invalid value for '--engine': 'x' is not one of 'highs', 'fast', 'auto'."),
+    (["--tie-break", "x"],
+     "Invalid value for '--tie-break': 'x' is not one of 'auto', 'kinetic_energy', 'norm', 'lp'."),
+    (["--bogus"], "No such option '--bogus'.")])
+def test_analyze_bad_options(capsys, args, message):
+    rc, out, lines = run_cli(["analyze", EXAMPLES / "box_on_floor.json", *args], capsys)
+    assert_bad_input(rc, out, lines)
+    assert lines == [f"quasigrasp: error: {message} (see 'quasigrasp analyze --help')"]
 
 
 @pytest.mark.parametrize("tie", ["auto", "kinetic_energy", "norm", "lp"])
@@ -283,7 +293,23 @@ def test_analyze_bad_options(capsys, args):
 def test_analyze_every_option_combination(capsys, tie, engine):
     rc, out, _lines = run_cli(["analyze", EXAMPLES / "box_on_floor.json", "--json", "--engine", engine,
                               "--tie-break", tie], capsys)
-    assert rc == 0 and json.loads(out)["n_c"] == 2
+    d = json.loads(out)
+    assert rc == 0 and d["n_c"] == 2
+    _check_box_on_floor(d["motion"]["status"], d["motion"]["velocity_tie_break"], d["motion"]["object_velocity"],
+                        d["motion"]["contact_forces"], tie)
+
+
+def _check_box_on_floor(status, tie_break, velocity, forces, tie):  # type: ignore[no-untyped-def]
+    """box_on_floor.json: a 2 x 1 box of mass 1 (with inertia) on a level floor. It may slide: indeterminate;
+    vy = w = 0 are forced, vx is free and every tie-break but the LP's own vertex picks vx = 0 (b = 0); the
+    contacts 2 apart carry the weight 9.81 evenly."""
+    assert status == "indeterminate"
+    assert tie_break == {"auto": "least_kinetic_energy", "kinetic_energy": "least_kinetic_energy",
+                         "norm": "least_norm", "lp": "lp"}[tie]
+    assert velocity[1:] == pytest.approx([0.0, 0.0], abs=1e-12)
+    if tie != "lp":
+        assert velocity[0] == pytest.approx(0.0, abs=1e-12)
+    assert forces == pytest.approx([4.905, 4.905], abs=1e-9)
 
 
 @xf("analyze g.json --tie-break kinetic_energy on an indeterminate grasp without inertia (BASE: two floor contacts, "
@@ -386,6 +412,8 @@ def _batch_results(out):
 
 
 GOOD_LINE = json.dumps(GOOD)
+UNKNOWN_X = ("x: unknown key (allowed: contacts, description, dimension, external_wrench, gravity, hand, "
+             "joint_velocity, name, reference_point)")
 
 
 @pytest.mark.parametrize("fast", [False, True])
@@ -395,8 +423,14 @@ def test_batch_mixed_jsonl(tmp_path, capsys, fast):
     rc, out, lines = run_cli(["batch", p] + (["--fast"] if fast else []), capsys)
     res = _batch_results(out)
     assert rc == 2 and [r["ok"] for r in res] == [True, False, False, False, False, False, True]
-    assert all(r["error"].split(":")[0] for r in res if not r["ok"])
-    assert len(lines) == 1 and "records had errors" in lines[0]
+    assert [r["error"] for r in res[1:6]] == [UNKNOWN_X,
+                                              "grasp: expected a JSON object, got int",
+                                              "grasp: expected a JSON object, got str",
+                                              "grasp: expected a JSON object, got NoneType",
+                                              "grasp: expected a JSON object, got list"]
+    # GOOD: one contact pushing +x, no load: at rest, free to move every other way
+    assert [r["motion"]["status"] for r in (res[0], res[6])] == ["indeterminate"] * 2
+    assert lines == ["quasigrasp: 5 of 7 records had errors"]
 
 
 @pytest.mark.parametrize("fast", [False, True])
@@ -404,21 +438,43 @@ def test_batch_json_list_and_stdin(tmp_path, capsys, fast):
     text = "[" + GOOD_LINE + ', 5, null, "s", {"x": 1}, ' + GOOD_LINE + "]"
     extra = ["--fast"] if fast else []
     for args, stdin in ((["batch", write(tmp_path, "b.json", text)], None), (["batch", "-"], text)):
-        rc, out, _lines = run_cli(args + extra, capsys, stdin=stdin)
-        assert rc == 2 and [r["ok"] for r in _batch_results(out)] == [True, False, False, False, False, True]
+        rc, out, lines = run_cli(args + extra, capsys, stdin=stdin)
+        res = _batch_results(out)
+        assert rc == 2 and [r["ok"] for r in res] == [True, False, False, False, False, True]
+        assert [r["error"] for r in res[1:5]] == ["grasp: expected a JSON object, got int",
+                                                  "grasp: expected a JSON object, got NoneType",
+                                                  "grasp: expected a JSON object, got str",
+                                                  UNKNOWN_X]
+        assert lines == ["quasigrasp: 4 of 6 records had errors"]
 
 
 def test_batch_nan_and_empty(tmp_path, capsys):
     p = write(tmp_path, "b.jsonl", '{"wrench_matrix": [[NaN],[0],[0]], "external_wrench": [0,0,0]}\n' + GOOD_LINE)
     rc, out, _ = run_cli(["batch", p], capsys)
-    assert rc == 2 and [r["ok"] for r in _batch_results(out)] == [False, True]
+    res = _batch_results(out)
+    assert rc == 2 and [r["ok"] for r in res] == [False, True]
+    assert res[0]["error"] == "line: 1: non-finite number NaN is not allowed"
     rc, out, lines = run_cli(["batch", write(tmp_path, "e.jsonl", "\n\n")], capsys)
     assert rc == 0 and out == "" and lines == []
 
 
+@xf("batch.read_json_lines (at 989a005): a line with a NaN/Infinity constant was refused as 'line: non-finite "
+    "number NaN is not allowed', without the line number every other unreadable line gets ('line: 2: malformed "
+    "JSON at column 1: ...'): batch._reject raised GraspInputError('line', ...) without the lineno")
+def test_batch_non_finite_constant_names_its_line(tmp_path, capsys):
+    nan_line = '{"wrench_matrix": [[NaN],[0],[0]], "external_wrench": [0,0,0]}'
+    p = write(tmp_path, "b.jsonl", GOOD_LINE + "\n" + nan_line + "\n")
+    rc, out, _ = run_cli(["batch", p], capsys)
+    res = _batch_results(out)
+    assert rc == 2 and [r["ok"] for r in res] == [True, False]
+    assert res[1]["error"] == "line: 2: non-finite number NaN is not allowed", res[1]["error"]
+
+
 @pytest.mark.parametrize("args", [["--only", "nope"], ["--engine", "x"]])
 def test_batch_bad_options(tmp_path, capsys, args):
-    assert_bad_input(*run_cli(["batch", write(tmp_path, "b.jsonl", GOOD_LINE), *args], capsys))
+    rc, out, lines = run_cli(["batch", write(tmp_path, "b.jsonl", GOOD_LINE), *args], capsys)
+    assert_bad_input(rc, out, lines)
+    assert lines[0].startswith(f"quasigrasp: error: Invalid value for '{args[0]}': '{args[1]}' is not one of "), lines
 
 
 def test_batch_missing_file_and_malformed_list(tmp_path, capsys):
@@ -485,7 +541,10 @@ def test_batch_huge_numbers_full_path_keeps_others(tmp_path, capsys):
     p = write(tmp_path, "b.jsonl", bad + "\n" + GOOD_LINE + "\n" + '{"wrench_matrix": [[1e999],[0],[0]], '
               '"external_wrench": [0,0,0]}\n')
     rc, out, _ = run_cli(["batch", p], capsys)
-    assert rc == 2 and [r["ok"] for r in _batch_results(out)] == [False, True, False]
+    res = _batch_results(out)
+    assert rc == 2 and [r["ok"] for r in res] == [False, True, False]
+    assert res[0]["error"] == "wrench_matrix: contains a number of magnitude above 1e+150"
+    assert res[2]["error"] == "wrench_matrix: contains a non-finite number (nan or inf)"  # 1e999 reads as inf
 
 
 # ------------------------------------------------------------------------------------- plot
@@ -547,7 +606,7 @@ SCENE_BAD = [
     (["object"], [], "object"),
     (["gravity"], [0, 0, -9.81], "gravity"),
     (["gravity"], "down", "gravity"),
-    (["hand", "palm", "segment"], [[0, 0], [0, 0]], "hand.palm"),
+    (["hand", "palm", "segment"], [[0, 0], [0, 0]], "hand.palm.end"),
     (["hand", "palm", "segment"], [[0, 0]], "hand.palm.segment"),
     (["hand", "palm", "thickness"], -0.2, "hand.palm.thickness"),
     (["hand", "palm", "thickness"], 0, "hand.palm.thickness"),
@@ -626,7 +685,7 @@ def test_simulate_clockwise_vertices_ok(tmp_path, capsys):
 
 
 SCENE_VIOLATIONS = [
-    pytest.param(["trajectory"], _wps((-1e308, [0]), (1e308, [-0.2])), "trajectory", marks=xf(
+    pytest.param(["trajectory"], _wps((-1e308, [0]), (1e308, [-0.2])), "trajectory[0].time", marks=xf(
         "waypoint times -1e308 and 1e308: the duration overflows to inf in scene.scene_from_dict (RuntimeWarning) "
         "and simulate fails with 'internal error: ValueError: cannot convert float NaN to integer', exit 1")),
     pytest.param(["trajectory"], _wps((0, [0]), (1, [1e300])), "trajectory[1].joint_angles", marks=xf(
@@ -654,10 +713,10 @@ def test_simulate_scene_violations(tmp_path, capsys, path, value, field):
 def test_simulate_tiny_duration_not_wrong(tmp_path, capsys):
     p = write(tmp_path, "s.json", _mut(["trajectory"], _wps((0, [0]), (1e-300, [-0.2]))))
     rc, out, lines = run_cli(["simulate", p, "--json"], capsys)
-    if rc == 2:
-        assert_bad_input(rc, out, lines)
-    else:
-        assert rc == 0 and abs(json.loads(out)["final_pose"][0] + 5.5 * math.sin(0.2)) < 1e-3
+    # refused up front, naming the waypoint (no run, no wrong answer)
+    assert_bad_input(rc, out, lines, field="trajectory[1].time")
+    assert lines == ["quasigrasp: error: trajectory[1].time: is only 1e-300 after the previous waypoint (at least "
+                     "1e-9 of the time scale is needed)"]
 
 
 @pytest.mark.parametrize("content, field", [
@@ -694,13 +753,28 @@ def test_simulate_gif_error_names_option(tmp_path, capsys):
                                       "fails in the draw: 'internal error: OverflowError: high - low range "
                                       "exceeds valid bounds', exit 1"))])
 def test_study_bad_options(capsys, args):
-    assert_bad_input(*run_cli(["study", *args], capsys))
+    rc, out, lines = run_cli(["study", *args], capsys)
+    assert_bad_input(rc, out, lines)
+    if args != ["--tilt", "nan"]:  # that one names another field: test_study_nan_tilt_names_the_option
+        assert f"'{args[0]}'" in lines[0], lines  # the option is named
+
+
+@pytest.mark.xfail(strict=True, reason=(
+    "study --tilt nan is refused as 'quasigrasp: error: max_tilt: must be a number in [0, 1] (radians), got nan': "
+    "it names run_study's parameter max_tilt, not the option --tilt (every other bad --tilt gets click's "
+    "\"Invalid value for '--tilt': ...\"); click.FloatRange lets NaN through and the draw refuses it"))
+def test_study_nan_tilt_names_the_option(capsys):
+    rc, out, lines = run_cli(["study", "--tilt", "nan"], capsys)
+    assert_bad_input(rc, out, lines)
+    assert "--tilt" in lines[0], lines
 
 
 @pytest.mark.parametrize("args", [["--quick", "--per-nc", "0"], ["--per-nc", "-5"], ["--seed", "x"],
                                   ["--quick", "--per-nc", "x"]])
 def test_bench_bad_options(capsys, args):
-    assert_bad_input(*run_cli(["bench", *args], capsys))
+    rc, out, lines = run_cli(["bench", *args], capsys)
+    assert_bad_input(rc, out, lines)
+    assert lines[0].startswith(f"quasigrasp: error: Invalid value for '{args[-2]}': "), lines  # names the option
 
 
 @xf("bench --plot /nonexistent/x.png: the path is not checked first; after the whole experiment runs, "
@@ -732,7 +806,8 @@ API_BAD = [
     ("planar_ew_nan", lambda: P([[0, 0]], [[0, 1]], external_wrench=[NAN, 0, 0]), "external_wrench"),
     ("planar_no_load", lambda: P([[0, 0]], [[0, 1]]), "external_wrench"),
     ("planar_grav_dict", lambda: P([[0, 0]], [[0, 1]], gravity={"mass": 1}), "gravity"),
-    ("planar_grav_3d", lambda: P([[0, 0]], [[0, 1]], gravity=qg.Gravity(1, [0, 0, 0], [0, 0, -1])), "gravity"),
+    ("planar_grav_3d", lambda: P([[0, 0]], [[0, 1]], gravity=qg.Gravity(1, [0, 0, 0], [0, 0, -1])),
+     "gravity.center_of_mass"),
     ("planar_hv", lambda: P([[0, 0]], [[0, 1]], external_wrench=E, hand_velocity=[1, 2, 3]), "contacts.hand_velocity"),
     ("planar_hnv", lambda: P([[0, 0]], [[0, 1]], external_wrench=E, hand_normal_velocity=[1, 2]),
      "hand_normal_velocity"),
@@ -788,13 +863,13 @@ API_VIOLATIONS = [
         "Grasp.from_dict(dimension=2.0): TypeError 'expected a sequence of integers or a single integer' "
         "(np.zeros(dim) in io.grasp_from_dict)")),
     pytest.param(lambda: qg.predict_motion(P([[1e308, 0], [-1e308, 0]], [[0, 1], [0, 1]], external_wrench=[0, -1, 0])),
-                 "contacts", id="planar_huge_points", marks=xf(
+                 "contacts.point", id="planar_huge_points", marks=xf(
                      "predict_motion on points +-1e308: numpy LinAlgError 'Matrix is not positive definite'")),
     pytest.param(lambda: qg.form_closure(qg.Grasp.from_matrices([[1e308], [1e308], [1e308]], [1e308, 0, 0])),
                  "wrench_matrix", id="fc_huge_matrix", marks=xf(
                      "form_closure on W = 1e308: RuntimeError 'form-closure LP: solver returned error HiGHS model "
                      "status Empty' (also predict_motion, strong_force_closure)")),
-    pytest.param(lambda: qg.form_closure(G2, normalization=Normalization("a", "b")), "normalization",
+    pytest.param(lambda: qg.form_closure(G2, normalization=Normalization("a", "b")), "normalization.A",
                  id="fc_Normalization_obj", marks=xf(
                      "Normalization('a', 'b') is accepted by its constructor; form_closure then raises "
                      "AttributeError: 'str' object has no attribute 'shape'")),
@@ -852,17 +927,23 @@ def test_api_violations(fn, field):
 @pytest.mark.parametrize("tie", ["auto", "kinetic_energy", "norm", "lp"])
 def test_api_tie_breaks_valid(tie):
     g = qg.load_grasp(EXAMPLES / "box_on_floor.json")
-    assert qg.predict_motion(g, tie_break=tie).status.value == "indeterminate"
+    m = qg.predict_motion(g, tie_break=tie)
+    _check_box_on_floor(m.status.value, m.velocity_tie_break, m.object_velocity.tolist(), m.contact_forces.tolist(),
+                        tie)
 
 
 def test_api_batch_kernels_valid_and_shapes():
     assert bk.predict_motion_batch(W1, G1).status_names() == ["first_order_stable"]
     assert bk.predict_motion_batch(np.zeros((0, 3, 4)), np.zeros((0, 3))).status_names() == []
-    for fn in (lambda: bk.predict_motion_batch(W1, [0, -1, 0]), lambda: bk.predict_motion_batch(W1, G1, [[1, 2]]),
-               lambda: bk.predict_motion_batch(np.full((1, 3, 4), NAN), G1),
-               lambda: bk.predict_motion_batch(np.ones((1, 4, 4)), np.zeros((1, 4))),
-               lambda: bk.predict_motion_batch(W1, G1, engine="x"),
-               lambda: bk.strong_force_closure_batch(W1, [1])):
-        with pytest.raises(ValueError) as info:
+    for fn, message in (
+            (lambda: bk.predict_motion_batch(W1, [0, -1, 0]), "g: expected shape (1, 3), got (3,)"),
+            (lambda: bk.predict_motion_batch(W1, G1, [[1, 2]]), "b: expected shape (1, 4), got (1, 2)"),
+            (lambda: bk.predict_motion_batch(np.full((1, 3, 4), NAN), G1), "W: contains non-finite numbers"),
+            (lambda: bk.predict_motion_batch(np.ones((1, 4, 4)), np.zeros((1, 4))),
+             "W: expected shape (B, 3 or 6, n_c >= 1), got (1, 4, 4)"),
+            (lambda: bk.predict_motion_batch(W1, G1, engine="x"), "engine: expected one of auto, fast, highs, got 'x'"),
+            (lambda: bk.strong_force_closure_batch(W1, [1]), "g: expected shape (1, 3), got (1,)")):
+        with pytest.raises(GraspInputError) as info:
             fn()
-        assert str(info.value).split(":")[0] in ("W", "g", "b", "engine"), str(info.value)
+        assert str(info.value) == message
+        assert info.value.field == message.split(":")[0]

@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 from quasigrasp.geometry import contact_with_disk
+from quasigrasp.reproduction.study import random_scene
 from quasigrasp.simulation.simulate import simulate
-from quasigrasp.simulation.study import random_scene
 
 
 def _check_step(scene, step) -> None:  # type: ignore[no-untyped-def]
@@ -43,7 +43,8 @@ def test_random_runs_never_penetrate(seed: int) -> None:
         for step in result.steps:
             _check_step(scene, step)
             n_checked += 1
-    assert n_checked >= 3
+    # 3 runs of up to 13 steps each; these seeds give 23 to 33 steps: the check really ran on most of them
+    assert n_checked >= 20, n_checked
 
 
 def test_checker_detects_penetration() -> None:

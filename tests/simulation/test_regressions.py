@@ -3,9 +3,11 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
+from quasigrasp import MotionStatus
+from quasigrasp.reproduction.study import random_scene
 from quasigrasp.simulation import simulate
-from quasigrasp.simulation.study import random_scene
 
 
 def test_link_closing_on_a_sharp_vertex_does_not_stall() -> None:
@@ -14,8 +16,17 @@ def test_link_closing_on_a_sharp_vertex_does_not_stall() -> None:
     # step was refused ("the maintained contacts could not be kept closed")
     rng = np.random.default_rng(0)
     scenes = [random_scene(rng, 20, max_tilt=0.25) for _ in range(8)]
-    result = simulate(scenes[7])
-    assert result.outcome != "error", result.message
+    scene = scenes[7]
+    result = simulate(scene)
+    # the whole trajectory is run: the link takes the load from the fingertip and every step,
+    # before and after, is analysed (first-order stable: the polygon is pressed on the palm)
+    assert result.outcome == "completed", result.message
+    assert result.message == f"end of the trajectory at t = {scene.end_time:g}"
+    assert result.steps[-1].time == pytest.approx(scene.end_time)
+    assert {s.status for s in result.steps} == {MotionStatus.FIRST_ORDER_STABLE}
+    with_link = [s for s in result.steps if "finger 1 link 1" in s.contact_bodies]
+    assert len(with_link) >= 3, [s.contact_bodies for s in result.steps]  # the link closed and was kept
+    assert with_link[-1] is result.steps[-1]
 
 
 def test_wedged_object_is_reported_as_ejected() -> None:

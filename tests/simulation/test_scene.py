@@ -9,8 +9,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from quasigrasp.files.scene_file import load_scene, save_scene, scene_from_dict, scene_to_dict
 from quasigrasp.geometry import ConvexPolygon
-from quasigrasp.simulation.scene import load_scene, polygon_inertia, save_scene, scene_from_dict, scene_to_dict
+from quasigrasp.simulation.scene import polygon_inertia
 from quasigrasp.validation import GraspInputError
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples" / "scenes"
@@ -68,8 +69,9 @@ def test_bad_scene_names_the_field(path: tuple, value: object, field: str) -> No
 
 def test_steps_and_step_size_exclusive() -> None:
     d = _with(("step_size",), 0.1)
-    with pytest.raises(GraspInputError, match="steps"):
+    with pytest.raises(GraspInputError) as info:
         scene_from_dict(d)
+    assert info.value.field == "steps" and str(info.value) == "steps: give steps or step_size, not both"
 
 
 def test_defaults() -> None:
@@ -111,10 +113,14 @@ def test_examples_load_and_round_trip(path: Path) -> None:
 def test_bad_json_file(tmp_path: Path) -> None:
     p = tmp_path / "bad.json"
     p.write_text("{not json")
-    with pytest.raises(GraspInputError, match="invalid JSON"):
+    with pytest.raises(GraspInputError) as info:
         load_scene(p)
-    with pytest.raises(GraspInputError, match="cannot read"):
+    assert info.value.field == "file"
+    assert info.value.problem.startswith(f"{p}: malformed JSON at line 1 column 2: "), str(info.value)
+    with pytest.raises(GraspInputError) as info:
         load_scene(tmp_path / "missing.json")
+    assert info.value.field == "file"
+    assert str(info.value) == f"file: {tmp_path / 'missing.json'}: cannot read: no such file"
 
 
 def test_polygon_inertia_matches_rectangle_and_parallel_axis() -> None:

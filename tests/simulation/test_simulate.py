@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from quasigrasp import MotionStatus
-from quasigrasp.simulation.scene import load_scene, scene_from_dict
+from quasigrasp.files.scene_file import load_scene, scene_from_dict
 from quasigrasp.simulation.simulate import integrate_twist, simulate
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples" / "scenes"
@@ -92,6 +92,8 @@ def test_lost_contact() -> None:
     d["hand"]["fingers"][0]["base_pose"] = [3.0, 6.0, -math.pi / 2]
     r = simulate(scene_from_dict(d))
     assert r.outcome == "lost" and len(r.steps) == 1
+    assert r.message == "no contact is left: the object falls free"
+    assert r.steps[0].contact_bodies == () and r.steps[0].status is MotionStatus.UNSTABLE
 
 
 def test_result_to_dict_is_json() -> None:

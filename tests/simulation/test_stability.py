@@ -10,8 +10,8 @@ import pytest
 from quasigrasp import Grasp, Gravity, MotionStatus, predict_motion
 from quasigrasp.geometry import ConvexPolygon
 from quasigrasp.hand import Finger, Palm, PlanarHand, find_contacts
-from quasigrasp.paper import figure_five, figure_four
-from quasigrasp.simulation.stability import ContactState, resolve_indeterminate
+from quasigrasp.motion.second_order import ContactState, resolve_indeterminate
+from quasigrasp.reproduction.paper import figure_five, figure_four
 from quasigrasp.validation import GraspInputError
 
 S = 1.0 / math.sqrt(2.0)
@@ -27,8 +27,13 @@ def test_figure_five_is_higher_order_stable() -> None:
     r = resolve_indeterminate(figure_five(0.0))
     assert r.resolution == "higher_order_stable"
     assert r.directions.shape == (3, 1)
-    # both signs raise the centre of gravity
-    assert np.all(r.energy_changes > 0)
+    # the free twist is the rotation about the normals' intersection (0, 1): v = w (1, 0) at the origin
+    np.testing.assert_allclose(np.abs(r.directions[:, 0]), [S, 0.0, S], atol=1e-9)
+    # Fig. 5 is the V of flat faces below with the COM 0.5 above the supports: U = m g (2 - 1.5/2) phi^2,
+    # so the (dimensionless) curvature along the unit free twist is 2 * 1.25 / 2 = 1.25
+    np.testing.assert_allclose(r.eigenvalues, [1.25], rtol=1e-4)
+    # both signs raise the centre of gravity, by half the curvature (per weight x size x step^2)
+    np.testing.assert_allclose(r.energy_changes, [[0.625, 0.625]], rtol=1e-4)
 
 
 @pytest.mark.parametrize(("height", "expected"), [(0.5, "higher_order_stable"), (2.5, "higher_order_stable"),
@@ -50,7 +55,13 @@ def test_vertices_on_fixed_v_walls_is_unstable() -> None:
     # the other surface model: the object's vertices slide on fixed V walls (a ladder), the COM falls
     r = resolve_indeterminate(figure_five(0.0), model="hand_faces")
     assert r.resolution == "higher_order_unstable"
-    assert r.falling_direction is not None and abs(r.falling_direction[2]) > 0
+    # the points (-1, 0), (1, 0) slide on the walls x + y = -1, -x + y = -1: turned by phi, their
+    # midpoint is (sin phi, cos phi - 1) and the COM (0.5 above it) at height 1.5 cos phi - 1, so
+    # U = m g (1.5 cos phi - 1): curvature -1.5 m g in phi, -1.5 / 2 along the unit free twist
+    np.testing.assert_allclose(r.eigenvalues, [-0.75], rtol=1e-4)
+    np.testing.assert_allclose(r.energy_changes, [[-0.375, -0.375]], rtol=1e-4)
+    # it falls rotating about the normals' intersection (0, 1)
+    np.testing.assert_allclose(np.abs(r.falling_direction), [S, 0.0, S], atol=1e-9)
 
 
 def test_box_on_level_palm_is_unresolved() -> None:
@@ -101,11 +112,16 @@ def test_box_balanced_on_a_corner_is_unstable() -> None:
     assert m.status is MotionStatus.INDETERMINATE and m.free_directions.shape[1] == 2
     r = resolve_indeterminate(state, m)
     assert r.resolution == "higher_order_unstable"
-    assert min(r.eigenvalues) < 0 < max(r.eigenvalues) or abs(max(r.eigenvalues)) < 1e-6
+    # free: sliding (flat) and turning about the vertex, which lowers the COM: U = m g (cos phi - 1);
+    # size 1, so the curvatures are 0 and -1
+    np.testing.assert_allclose(np.sort(r.eigenvalues), [-1.0, 0.0], atol=1e-5)
 
 
 def test_not_indeterminate_is_refused() -> None:
-    with pytest.raises(GraspInputError, match="motion"):
+    with pytest.raises(GraspInputError) as info:
         resolve_indeterminate(figure_five(0.2))  # unstable, nothing to resolve
-    with pytest.raises(GraspInputError, match="model"):
+    assert info.value.field == "motion" and str(info.value) == "motion: status is unstable: nothing to resolve"
+    with pytest.raises(GraspInputError) as info:
         resolve_indeterminate(figure_five(0.0), model="nope")
+    assert info.value.field == "model"
+    assert str(info.value) == "model: expected object_faces or hand_faces, got 'nope'"
