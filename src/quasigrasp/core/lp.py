@@ -76,11 +76,16 @@ def workspace(m_max: int, n_max: int) -> tuple[Any, ...]:
 
 def lp_solve_highs(c: np.ndarray, A: np.ndarray, rl: np.ndarray, ru: np.ndarray, cl: np.ndarray, cu: np.ndarray,
                    x: np.ndarray, y: np.ndarray, z: np.ndarray, ws: object = None) -> int:
-    """:func:`lp_solve` by HiGHS (the workspace is ignored): what the interpreted core calls."""
+    """:func:`lp_solve` by HiGHS: what the interpreted core calls. When HiGHS gives up (model
+    status "unknown" on a nearly degenerate LP: ``SINGULAR``) the dense simplex itself, run as
+    plain Python, settles the LP."""
     from ..lp.highs import solve_highs_arrays
 
     m, n = A.shape
     st, xx, yy, zz, _, _ = solve_highs_arrays(c[:n], A, rl[:m], ru[:m], cl[:n], cu[:n])
+    if st == SINGULAR:
+        space = ws if isinstance(ws, tuple) else interpreted(workspace)(m, n)
+        return int(interpreted(lp_solve)(c, A, rl, ru, cl, cu, x, y, z, space))
     x[:n] = xx
     y[:m] = yy
     z[:n] = zz

@@ -65,6 +65,7 @@ __all__ = [
     "force_formulation",
     "force_formulation_into",
     "force_ranges",
+    "in_equilibrium",
     "interpreted",
     "largest_dual_support",
     "motion_batch",
@@ -147,6 +148,20 @@ def descent_lp(w: FloatArray, g: FloatArray) -> tuple[FloatArray, ...]:
     (a twist the contacts allow that lowers the potential energy, Theorem 4)."""
     n_q, n_c = w.shape
     return (-g, np.ascontiguousarray(w.T), np.zeros(n_c), np.full(n_c, np.inf), -np.ones(n_q), np.ones(n_q))
+
+
+@jit
+def in_equilibrium(w: FloatArray, g: FloatArray, c: FloatArray, tol_feas: float) -> bool:
+    """Does ``c`` (clipped at 0) balance g, ``|(W c + g)_k| <= tol_feas`` on every row (the rule
+    the dense simplex applies to its rows, applied to any engine's answer)?"""
+    n_q, n_c = w.shape
+    for k in range(n_q):
+        r = g[k]
+        for i in range(n_c):
+            r += w[k, i] * max(c[i], 0.0)
+        if abs(r) > tol_feas:
+            return False
+    return True
 
 
 @jit
@@ -344,6 +359,8 @@ def motion_one(w: FloatArray, g: FloatArray, b: FloatArray, r_factor: FloatArray
     c_lp, y_rows, z_cols = ws[WS_X], ws[WS_Y], ws[WS_Z]
     force_formulation_into(w, g, b, fc, frl, fru, fcl, fcu)
     st = lp_solve(fc, w, frl, fru, fcl, fcu, c_lp, y_rows, z_cols, ws)
+    if st == OPTIMAL and not in_equilibrium(w, g, c_lp, tol_feas):
+        st = INFEASIBLE  # one rule for every engine: HiGHS accepts rows to its own 1e-7
     if st == UNBOUNDED:
         if extras:
             cc, ca, crl, cru, ccl, ccu = crushing_lp(w, b)
