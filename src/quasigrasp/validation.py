@@ -14,7 +14,6 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from itertools import chain
-from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -27,8 +26,25 @@ __all__ = [
     "as_positive_number",
     "as_vector",
     "check_keys",
-    "writable_output_path",
+    "clip",
 ]
+
+#: the most characters of the input echoed in one error message
+MAX_ECHO = 200
+
+
+def clip(text: Any, limit: int = MAX_ECHO) -> str:
+    """``text`` (a str, else its repr) cut to at most ``limit`` characters, for echoing input.
+
+    >>> clip("k" * 1000)[-12:], len(clip("k" * 1000))
+    ('kkk... (cut)', 200)
+    """
+    s = text if isinstance(text, str) else repr(text)
+    if len(s) <= limit:
+        return s
+    tail = "... (cut)"
+    return s[: limit - len(tail)] + tail
+
 
 FloatArray = NDArray[np.float64]
 
@@ -290,39 +306,12 @@ def check_keys(
         raise GraspInputError(field or "grasp", f"expected an object, got {type(mapping).__name__}")
     for key in mapping:
         if not isinstance(key, str):
-            raise GraspInputError(field or "grasp", f"keys must be strings, got {key!r}")
+            raise GraspInputError(field or "grasp", f"keys must be strings, got {clip(repr(key))}")
         if key not in allowed:
             hint = ", ".join(sorted(allowed))
-            name = f"{field}.{key}" if field else key
+            name = f"{field}.{clip(key)}" if field else clip(key)
             raise GraspInputError(name, f"unknown key (allowed: {hint})")
     for key in sorted(required):
         if key not in mapping:
             raise GraspInputError(f"{field}.{key}" if field else key, "is required")
     return mapping
-
-
-def writable_output_path(path: Any, field: str, suffixes: tuple[str, ...]) -> Path:
-    """An output file path with one of ``suffixes`` whose directory exists and is writable,
-    checked before any work is done; else GraspInputError naming ``field``.
-
-    >>> writable_output_path("out.jpg", "--gif", (".gif",))
-    Traceback (most recent call last):
-    ...
-    quasigrasp.validation.GraspInputError: --gif: unsupported suffix '.jpg' (use .gif)
-    """
-    p = Path(str(path))
-    if p.suffix.lower() not in suffixes:
-        shown = repr(p.suffix) if p.suffix else "none"
-        raise GraspInputError(field, f"unsupported suffix {shown} (use {', '.join(suffixes)})")
-    parent = p.parent if str(p.parent) else Path(".")
-    if not parent.is_dir():
-        raise GraspInputError(field, f"directory {str(parent)!r} does not exist")
-    existed = p.exists()
-    try:  # really try: permissions say little for root or on special file systems
-        with open(p, "ab"):
-            pass
-    except OSError as exc:
-        raise GraspInputError(field, f"{p} cannot be written ({exc.strerror or exc.__class__.__name__})") from None
-    if not existed:
-        p.unlink(missing_ok=True)
-    return p

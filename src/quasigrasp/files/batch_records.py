@@ -56,10 +56,7 @@ def read_records(data: bytes) -> list[Any]:
 
 def read_batch_file(path: str | Path) -> list[Any]:
     """The records of the batch file at ``path`` (see :func:`read_records`)."""
-    p = Path(path)
-    if not p.is_file():
-        raise GraspInputError("file", f"{path}: cannot read: no such file")
-    return read_records(read_bytes(p))
+    return read_records(read_bytes(Path(path)))
 
 
 def _parse_element(k: int, text: str) -> Any:

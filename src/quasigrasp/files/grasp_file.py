@@ -38,8 +38,9 @@ from typing import Any
 
 import numpy as np
 
+from ..atomic import write_atomic
 from ..grasp import Grasp, Gravity, clean_roundoff, register_dict_form
-from ..validation import GraspInputError, as_matrix, as_vector, check_keys
+from ..validation import GraspInputError, as_matrix, as_vector, check_keys, clip
 from .json_input import parse_json, read_text
 
 __all__ = ["grasp_from_dict", "grasp_to_dict", "load_grasp", "read_grasp_data", "save_grasp"]
@@ -85,7 +86,7 @@ def grasp_from_dict(data: Any) -> Grasp:
     check_keys(data, "", _CONTACT_FORM, {"dimension", "contacts"})
     dim = data["dimension"]
     if type(dim) is not int or dim not in (2, 3):
-        raise GraspInputError("dimension", f"expected 2 (planar) or 3 (spatial), got {dim!r}")
+        raise GraspInputError("dimension", f"expected 2 (planar) or 3 (spatial), got {clip(repr(dim))}")
     contacts = data["contacts"]
     if not isinstance(contacts, list):
         raise GraspInputError("contacts", "expected a list of contacts")
@@ -212,7 +213,9 @@ def read_grasp_data(path: str | Path) -> Any:
         import yaml
 
         try:
-            return yaml.safe_load(text)
+            return yaml.load(text, Loader=_strict_yaml_loader())  # a SafeLoader
+        except _YamlRefused as exc:
+            raise GraspInputError("file", f"{p}: {exc}") from None
         except yaml.YAMLError as exc:
             line = getattr(getattr(exc, "problem_mark", None), "line", None)
             where = f" at line {line + 1}" if line is not None else ""
@@ -234,16 +237,96 @@ def load_grasp(path: str | Path) -> Grasp:
     return grasp_from_dict(read_grasp_data(path))
 
 
-def save_grasp(grasp: Grasp, path: str | Path) -> None:
-    """Write ``grasp`` as JSON (or YAML for .yaml/.yml)."""
+def save_grasp(grasp: Grasp, path: str | Path, force: bool = False) -> None:
+    """Write ``grasp`` as JSON (or YAML for .yaml/.yml), in one piece
+    (:func:`quasigrasp.atomic.write_atomic`: an existing file is replaced only with ``force``)."""
     p = Path(path)
     data = grasp_to_dict(grasp)
     if p.suffix.lower() in (".yaml", ".yml"):
         import yaml
 
-        p.write_text(yaml.safe_dump(data, sort_keys=False), encoding="utf-8")
+        write_atomic(p, yaml.safe_dump(data, sort_keys=False), force)
     else:
-        p.write_text(json.dumps(data, indent=2) + "\n", encoding="utf-8")
+        write_atomic(p, json.dumps(data, indent=2) + "\n", force)
+
+
+class _YamlRefused(Exception):
+    """A YAML grasp file whose aliases expand too far, or with a duplicate key."""
+
+
+#: the most nodes the aliases of a YAML file may add when expanded (a "billion laughs" file
+#: of a few hundred bytes expands to billions); anchors and aliases within this are fine
+MAX_YAML_ALIAS_EXPANSION = 100_000
+
+
+def _yaml_expanded_size(root: Any) -> tuple[int, int]:
+    """(distinct nodes, nodes once every alias is expanded) of a composed YAML graph, without
+    recursion; a node met again on its own path (a self-reference) counts once."""
+    import yaml
+
+    size: dict[int, int] = {}
+    stack: list[tuple[Any, bool]] = [(root, False)]
+    on_path: set[int] = set()
+    while stack:
+        node, done = stack.pop()
+        key = id(node)
+        if done:
+            on_path.discard(key)
+            children: list[Any] = []
+            if isinstance(node, yaml.SequenceNode):
+                children = list(node.value)
+            elif isinstance(node, yaml.MappingNode):
+                children = [n for pair in node.value for n in pair]
+            size[key] = 1 + sum(size.get(id(c), 1) for c in children)
+            continue
+        if key in size or key in on_path:
+            continue
+        on_path.add(key)
+        stack.append((node, True))
+        if isinstance(node, yaml.SequenceNode):
+            stack.extend((c, False) for c in node.value)
+        elif isinstance(node, yaml.MappingNode):
+            stack.extend((c, False) for pair in node.value for c in pair)
+    return len(size), size.get(id(root), 0)
+
+
+def _strict_yaml_loader() -> type:
+    """A yaml.SafeLoader that refuses a document whose aliases expand to more than
+    MAX_YAML_ALIAS_EXPANSION extra nodes (checked on the composed graph, before anything is
+    built) and duplicate keys, each naming the problem."""
+    import yaml
+
+    class StrictLoader(yaml.SafeLoader):
+        anchors_seen = False
+
+        def compose_document(self) -> Any:
+            node = super().compose_document()
+            if self.anchors_seen:
+                distinct, expanded = _yaml_expanded_size(node)
+                if expanded - distinct > MAX_YAML_ALIAS_EXPANSION:
+                    raise _YamlRefused(f"YAML aliases expand to more than {MAX_YAML_ALIAS_EXPANSION} extra nodes "
+                                       f"({expanded} in all, {distinct} written)")
+            return node
+
+        def compose_node(self, parent: Any, index: Any) -> Any:
+            if self.check_event(yaml.AliasEvent):
+                self.anchors_seen = True
+            return super().compose_node(parent, index)
+
+        def construct_mapping(self, node: Any, deep: bool = False) -> Any:
+            seen: set[Any] = set()
+            for key_node, _ in node.value:
+                key = self.construct_object(key_node, deep=True)
+                try:
+                    duplicate = key in seen
+                    seen.add(key)
+                except TypeError:  # an unhashable key: the constructor says so
+                    break
+                if duplicate:
+                    raise _YamlRefused(f"duplicate key {clip(repr(key))} (line {key_node.start_mark.line + 1})")
+            return super().construct_mapping(node, deep=deep)
+
+    return StrictLoader
 
 
 register_dict_form(grasp_from_dict, grasp_to_dict)  # behind Grasp.from_dict and Grasp.to_dict

@@ -48,7 +48,7 @@ from numpy.typing import NDArray
 
 from ..geometry.polygon import ConvexPolygon, as_pose
 from ..hand.chain import Finger, Palm, PlanarHand
-from ..validation import GraspInputError, as_matrix, as_number, as_positive_number, as_vector, check_keys
+from ..validation import GraspInputError, as_matrix, as_number, as_positive_number, as_vector, check_keys, clip
 
 __all__ = [
     "DEFAULT_PALM_THICKNESS",
@@ -199,10 +199,11 @@ def hand_from_dict(data: Any, contacts: list[Any]) -> GraspHand:
             links.append((None, None))
             continue
         if isinstance(finger, bool) or not isinstance(finger, int) or not 0 <= finger < len(fingers):
-            expected = f"expected \"palm\" or 0..{len(fingers) - 1}, got {finger!r}"
+            expected = f"expected \"palm\" or 0..{len(fingers) - 1}, got {clip(repr(finger))}"
             raise GraspInputError(f"contacts[{i}].finger", expected)
         link = c.get("link", fingers[finger].n_joints - 1)
         if isinstance(link, bool) or not isinstance(link, int) or not 0 <= link < fingers[finger].n_joints:
-            raise GraspInputError(f"contacts[{i}].link", f"expected 0..{fingers[finger].n_joints - 1}, got {link!r}")
+            expected = f"expected 0..{fingers[finger].n_joints - 1}, got {clip(repr(link))}"
+            raise GraspInputError(f"contacts[{i}].link", expected)
         links.append((finger, link))
     return GraspHand(model, theta, theta_dot, tuple(links), dict(data))

@@ -30,34 +30,90 @@ quasigrasp.validation.GraspInputError: line: 7: malformed JSON at column 6: Expe
 Traceback (most recent call last):
 ...
 quasigrasp.validation.GraspInputError: line: 7: nested too deeply
+>>> parse_json('{"mass": 1, "mass": 2}', "file", "g.json")
+Traceback (most recent call last):
+...
+quasigrasp.validation.GraspInputError: file: g.json: duplicate key 'mass'
+
+Only regular files are read (:func:`read_bytes`): a FIFO, a device or a directory is refused
+by name before it is opened (a FIFO cannot block the reader), and so is a file larger than
+:data:`MAX_INPUT_BYTES`, by its size, before a byte is read.
 """
 
 from __future__ import annotations
 
 import json
+import os
+import stat
 from pathlib import Path
 from typing import Any
 
-from ..validation import GraspInputError
+from ..validation import GraspInputError, clip
 
-__all__ = ["decode_utf8", "parse_json", "read_bytes", "read_text"]
+__all__ = ["MAX_INPUT_BYTES", "decode_utf8", "parse_json", "read_bytes", "read_text"]
+
+#: the largest input file read (bytes); a larger one is refused by its size, unread
+MAX_INPUT_BYTES = 256 * 1024 * 1024
 
 
 def _prefix(where: str) -> str:
     return f"{where}: " if where else ""
 
 
+def _file_kind(mode: int) -> str:
+    if stat.S_ISDIR(mode):
+        return "a directory"
+    if stat.S_ISFIFO(mode):
+        return "a FIFO"
+    if stat.S_ISCHR(mode):
+        return "a character device"
+    if stat.S_ISBLK(mode):
+        return "a block device"
+    if stat.S_ISSOCK(mode):
+        return "a socket"
+    return "of an unknown kind"
+
+
+def _check_regular(p: Path, st: os.stat_result, field: str) -> None:
+    if not stat.S_ISREG(st.st_mode):
+        raise GraspInputError(field, f"{p}: not a regular file ({_file_kind(st.st_mode)})")
+    if st.st_size > MAX_INPUT_BYTES:
+        raise GraspInputError(field, f"{p}: too large ({st.st_size} bytes; at most {MAX_INPUT_BYTES} are read)")
+
+
+def _cannot_read(p: Path, field: str, exc: OSError) -> GraspInputError:
+    if isinstance(exc, FileNotFoundError):
+        return GraspInputError(field, f"{p}: cannot read: no such file")
+    return GraspInputError(field, f"{p}: cannot read: {exc.strerror or exc.__class__.__name__}")
+
+
 def read_bytes(path: str | Path, field: str = "file") -> bytes:
-    """The bytes of the file at ``path``; a missing or unreadable file raises GraspInputError(field)."""
+    """The bytes of the regular file at ``path``; a missing, unreadable or special file (FIFO,
+    device, directory: checked before opening) or one above MAX_INPUT_BYTES raises
+    GraspInputError(field)."""
     p = Path(path)
     try:
-        return p.read_bytes()
-    except FileNotFoundError:
-        raise GraspInputError(field, f"{p}: cannot read: no such file") from None
-    except IsADirectoryError:
-        raise GraspInputError(field, f"{p}: cannot read: is a directory") from None
+        _check_regular(p, os.stat(p), field)
+        # O_NONBLOCK: should a FIFO take the file's place after the check, opening it does not hang
+        fd = os.open(p, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_BINARY", 0))
     except OSError as exc:
-        raise GraspInputError(field, f"{p}: cannot read: {exc.strerror or exc.__class__.__name__}") from None
+        raise _cannot_read(p, field, exc) from None
+    try:
+        _check_regular(p, os.fstat(fd), field)  # the file opened is the one checked
+        chunks, total = [], 0
+        while True:
+            chunk = os.read(fd, 1 << 20)
+            if not chunk:
+                break
+            total += len(chunk)
+            if total > MAX_INPUT_BYTES:  # it grew while being read
+                raise GraspInputError(field, f"{p}: too large (more than {MAX_INPUT_BYTES} bytes)")
+            chunks.append(chunk)
+        return b"".join(chunks)
+    except OSError as exc:
+        raise _cannot_read(p, field, exc) from None
+    finally:
+        os.close(fd)
 
 
 def decode_utf8(raw: bytes | str, field: str = "file", where: str = "") -> str:
@@ -89,8 +145,18 @@ def parse_json(text: str | bytes, field: str = "file", where: str = "", *, one_l
             return float(name)
         raise GraspInputError(field, f"{_prefix(where)}non-finite number {name} is not allowed")
 
+    def unique_keys(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
+        obj = dict(pairs)
+        if len(obj) != len(pairs):
+            seen: set[str] = set()
+            for key, _ in pairs:
+                if key in seen:
+                    raise GraspInputError(field, f"{_prefix(where)}duplicate key {clip(repr(key))}")
+                seen.add(key)
+        return obj
+
     try:
-        return json.loads(text, parse_constant=non_finite)
+        return json.loads(text, parse_constant=non_finite, object_pairs_hook=unique_keys)
     except GraspInputError:
         raise
     except json.JSONDecodeError as exc:

@@ -43,9 +43,10 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from ..atomic import write_atomic
 from ..geometry.polygon import ConvexPolygon, as_pose
 from ..simulation.scene import DEFAULT_SCENE_TOLERANCE, Scene, polygon_inertia
-from ..validation import GraspInputError, as_matrix, as_number, as_positive_number, as_vector, check_keys
+from ..validation import GraspInputError, as_matrix, as_number, as_positive_number, as_vector, check_keys, clip
 from .hand_section import hand_model_from_dict, hand_model_to_dict
 from .json_input import parse_json, read_text
 
@@ -121,7 +122,7 @@ def scene_from_dict(data: Any) -> Scene:
     else:
         steps = top.get("steps", 100)
         if isinstance(steps, bool) or not isinstance(steps, int) or steps < 1:
-            raise GraspInputError("steps", f"must be an integer >= 1, got {steps!r}")
+            raise GraspInputError("steps", f"must be an integer >= 1, got {clip(repr(steps))}")
         step = duration / steps
     tol = as_positive_number(top.get("contact_tolerance", DEFAULT_SCENE_TOLERANCE), "contact_tolerance")
     inertia_value = polygon_inertia(polygon, mass) if inertia is None else inertia
@@ -162,6 +163,7 @@ def load_scene(path: str | Path) -> Scene:
     return scene_from_dict(parse_json(read_text(path), "file", str(path), allow_non_finite=True))
 
 
-def save_scene(scene: Scene, path: str | Path) -> None:
-    """Write ``scene`` as JSON."""
-    Path(path).write_text(json.dumps(scene_to_dict(scene), indent=2) + "\n", encoding="utf-8")
+def save_scene(scene: Scene, path: str | Path, force: bool = False) -> None:
+    """Write ``scene`` as JSON, in one piece (:func:`quasigrasp.atomic.write_atomic`: an
+    existing file is replaced only with ``force``)."""
+    write_atomic(path, json.dumps(scene_to_dict(scene), indent=2) + "\n", force)

@@ -34,6 +34,7 @@ from matplotlib.figure import Figure
 from matplotlib.patches import Circle, Polygon
 from numpy.typing import NDArray
 
+from ..atomic import check_output_target, write_atomic
 from ..geometry.polygon import transform_points
 from ..validation import GraspInputError
 
@@ -149,18 +150,19 @@ def write_gif(
     max_frames: int = 200,
     dpi: int = 80,
     figsize: tuple[float, float] = (5.0, 5.0),
+    force: bool = False,
 ) -> AnimationData:
     """Animate ``result`` (a SimulationResult) of ``scene`` (default ``result.scene``) to a GIF.
 
     ``fps`` frames per second; at most ``max_frames`` frames (steps subsampled evenly).
-    Bad arguments raise :class:`~quasigrasp.validation.GraspInputError` naming them.
+    Bad arguments raise :class:`~quasigrasp.validation.GraspInputError` naming them. The file
+    is written in one piece (:func:`quasigrasp.atomic.write_atomic`); an existing one is
+    replaced only with ``force`` (the error names ``path``).
     """
     p = Path(path)
     if p.suffix.lower() != ".gif":
         raise GraspInputError("path", f"an animation is written as .gif, got {p.suffix or 'no suffix'!r}")
-    parent = p.parent if str(p.parent) else Path(".")
-    if not parent.is_dir():
-        raise GraspInputError("path", f"directory {str(parent)!r} does not exist")
+    check_output_target(p, "path", force)
     if isinstance(fps, bool) or not isinstance(fps, int | float) or not math.isfinite(fps) or fps <= 0:
         raise GraspInputError("fps", f"must be a positive number, got {fps!r}")
     if isinstance(max_frames, bool) or not isinstance(max_frames, int) or max_frames < 1:
@@ -200,39 +202,44 @@ def write_gif(
     fig = Figure(figsize=figsize)
     FigureCanvasAgg(fig)
     ax = fig.add_subplot()
-    writer = PillowWriter(fps=fps)
-    with writer.saving(fig, str(p), dpi):
-        for k, (i, s) in enumerate(zip(picks, chosen, strict=True)):
-            ax.clear()
-            palm = palms[k]
-            if palm is not None:
-                ax.add_patch(Polygon(palm, closed=True, facecolor="0.55", edgecolor="0.2", zorder=1))
-            ax.add_patch(Polygon(vertices[k], closed=True, facecolor="#f2d7a6", edgecolor="0.15", lw=1.5, zorder=2))
-            com = getattr(polygon, "center_of_mass", None)
-            if com is not None:
-                c = transform_points(np.asarray(com, float)[None, :], s.object_pose)[0]
-                ax.plot(c[0], c[1], marker="o", mfc="white", mec="k", ms=6, zorder=3)
-            for joints, radius in _fingers(hand, s.joint_angles):
-                ax.plot(joints[:, 0], joints[:, 1], color="0.3", lw=5, solid_capstyle="round", zorder=4)
-                ax.plot(joints[:-1, 0], joints[:-1, 1], "o", color="0.1", ms=4, zorder=5)
-                if radius > 0.0:
-                    ax.add_patch(Circle(joints[-1], radius, facecolor="0.45", edgecolor="0.1", zorder=5))
-                else:
-                    ax.plot(joints[-1, 0], joints[-1, 1], "o", color="0.1", ms=5, zorder=5)
-            bases, vecs = _arrows(s, force_scale, arrow_length)
-            if len(bases):
-                ax.plot(bases[:, 0], bases[:, 1], "ko", ms=3, zorder=6)
-                ax.quiver(bases[:, 0], bases[:, 1], vecs[:, 0], vecs[:, 1], angles="xy", scale_units="xy",
-                          scale=1.0, color="tab:blue", width=0.006, zorder=7)
-            title = f"step {s.index}  t = {s.time:.3g}  {_status(s)}"
-            if i == len(steps) - 1 and getattr(result, "outcome", None):
-                title += f"  [{result.outcome}]"
-            ax.set_title(title, fontsize=9)
-            ax.set_xlim(limits[0], limits[1])
-            ax.set_ylim(limits[2], limits[3])
-            ax.set_aspect("equal", adjustable="box")
-            ax.grid(True, alpha=0.2)
-            writer.grab_frame()
+
+    def draw(target: str) -> None:
+        writer = PillowWriter(fps=fps)
+        with writer.saving(fig, target, dpi):
+            for k, (i, s) in enumerate(zip(picks, chosen, strict=True)):
+                ax.clear()
+                palm = palms[k]
+                if palm is not None:
+                    ax.add_patch(Polygon(palm, closed=True, facecolor="0.55", edgecolor="0.2", zorder=1))
+                ax.add_patch(Polygon(vertices[k], closed=True, facecolor="#f2d7a6", edgecolor="0.15", lw=1.5,
+                                     zorder=2))
+                com = getattr(polygon, "center_of_mass", None)
+                if com is not None:
+                    c = transform_points(np.asarray(com, float)[None, :], s.object_pose)[0]
+                    ax.plot(c[0], c[1], marker="o", mfc="white", mec="k", ms=6, zorder=3)
+                for joints, radius in _fingers(hand, s.joint_angles):
+                    ax.plot(joints[:, 0], joints[:, 1], color="0.3", lw=5, solid_capstyle="round", zorder=4)
+                    ax.plot(joints[:-1, 0], joints[:-1, 1], "o", color="0.1", ms=4, zorder=5)
+                    if radius > 0.0:
+                        ax.add_patch(Circle(joints[-1], radius, facecolor="0.45", edgecolor="0.1", zorder=5))
+                    else:
+                        ax.plot(joints[-1, 0], joints[-1, 1], "o", color="0.1", ms=5, zorder=5)
+                bases, vecs = _arrows(s, force_scale, arrow_length)
+                if len(bases):
+                    ax.plot(bases[:, 0], bases[:, 1], "ko", ms=3, zorder=6)
+                    ax.quiver(bases[:, 0], bases[:, 1], vecs[:, 0], vecs[:, 1], angles="xy", scale_units="xy",
+                              scale=1.0, color="tab:blue", width=0.006, zorder=7)
+                title = f"step {s.index}  t = {s.time:.3g}  {_status(s)}"
+                if i == len(steps) - 1 and getattr(result, "outcome", None):
+                    title += f"  [{result.outcome}]"
+                ax.set_title(title, fontsize=9)
+                ax.set_xlim(limits[0], limits[1])
+                ax.set_ylim(limits[2], limits[3])
+                ax.set_aspect("equal", adjustable="box")
+                ax.grid(True, alpha=0.2)
+                writer.grab_frame()
+
+    write_atomic(p, draw, force)
 
     return AnimationData(
         path=p, n_frames=len(picks), step_indices=picks, object_vertices=vertices,

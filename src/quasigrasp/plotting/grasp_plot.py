@@ -43,6 +43,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from numpy.typing import NDArray
 
+from ..atomic import check_output_target, write_atomic
 from ..geometry.polygon import as_pose
 from ..grasp import Grasp
 from ..motion import MotionResult, MotionStatus
@@ -564,13 +565,17 @@ def save_grasp_plot(
     title: str | None = None,
     dpi: int = 120,
     figsize: tuple[float, float] = (6.4, 6.0),
+    force: bool = False,
 ) -> PlotData:
-    """:func:`plot_grasp` on a new figure, written to ``path`` (PNG, SVG or PDF by suffix)."""
+    """:func:`plot_grasp` on a new figure, written to ``path`` (PNG, SVG or PDF by suffix) in
+    one piece (:func:`quasigrasp.atomic.write_atomic`); an existing file is replaced only with
+    ``force``."""
     p = check_image_path(path)
+    check_output_target(p, "path", force)
     ax = _new_axes(grasp.dimension if isinstance(grasp, Grasp) else 2, figsize)
     data = plot_grasp(grasp, motion, ax=ax, polygon=polygon, pose=pose, title=title)
     fig = ax.figure
     fig.tight_layout()
-    fig.savefig(p, dpi=dpi, format=p.suffix.lower().lstrip("."))
+    write_atomic(p, lambda target: fig.savefig(target, dpi=dpi, format=p.suffix.lower().lstrip(".")), force)
     return data
 

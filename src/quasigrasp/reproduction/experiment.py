@@ -329,9 +329,12 @@ def format_table(result: ExperimentResult) -> str:
     return "\n".join(lines)
 
 
-def write_plot(result: ExperimentResult, path: str | Path) -> Path:
-    """Log-scale time per grasp against n_c for every method (PNG)."""
+def write_plot(result: ExperimentResult, path: str | Path, force: bool = False, field: str = "path") -> Path:
+    """Log-scale time per grasp against n_c for every method (PNG), written in one piece
+    (:func:`quasigrasp.atomic.write_atomic`: an existing file is replaced only with ``force``)."""
     import matplotlib
+
+    from ..atomic import write_atomic
 
     matplotlib.use("Agg")
     from matplotlib.figure import Figure
@@ -353,9 +356,7 @@ def write_plot(result: ExperimentResult, path: str | Path) -> Path:
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=8)
     fig.tight_layout()
-    out = Path(path)
-    fig.savefig(out, dpi=120)
-    return out
+    return write_atomic(path, lambda target: fig.savefig(target, dpi=120, format="png"), force, field)
 
 
 def experiment_summary(quick: bool = True) -> str:

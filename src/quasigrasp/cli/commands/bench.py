@@ -6,8 +6,8 @@ import json
 
 import click
 
+from ...atomic import writable_output_path, write_atomic
 from ...reproduction.experiment import format_table, run_experiment, write_plot
-from ...validation import writable_output_path
 
 __all__ = ["bench"]
 
@@ -21,12 +21,13 @@ __all__ = ["bench"]
               help="Where to write the log-scale plot (PNG).")
 @click.option("--json", "json_path", type=click.Path(dir_okay=False), default=None,
               help="Also write the numbers as JSON.")
-def bench(quick: bool, per_nc: int | None, seed: int, plot_path: str, json_path: str | None) -> None:
+@click.option("--force", is_flag=True, help="Overwrite an existing output file (or replace a symbolic link itself).")
+def bench(quick: bool, per_nc: int | None, seed: int, plot_path: str, json_path: str | None, force: bool) -> None:
     """Time predict_motion (exact status) against the classical approach and scipy on random
     planar grasps with 3 to 18 contacts (see quasigrasp.reproduction.experiment_draw for the draw)."""
-    writable_output_path(plot_path, "--plot", (".png",))
+    writable_output_path(plot_path, "--plot", (".png",), force)
     if json_path:
-        writable_output_path(json_path, "--json", (".json",))
+        writable_output_path(json_path, "--json", (".json",), force)
     if quick:
         result = run_experiment(per_nc=per_nc or 60, seed=seed, classical_budget=0.6, naive_samples=60,
                                 reference_samples=30, closure_samples=60, quick=True,
@@ -34,9 +35,8 @@ def bench(quick: bool, per_nc: int | None, seed: int, plot_path: str, json_path:
     else:
         result = run_experiment(per_nc=per_nc or 625, seed=seed, progress=lambda s: click.echo(s, err=True))
     click.echo(format_table(result))
-    out = write_plot(result, plot_path)
+    out = write_plot(result, plot_path, force, field="--plot")
     click.echo(f"plot: {out}")
     if json_path:
-        with open(json_path, "w", encoding="utf-8") as fh:
-            json.dump(result.to_dict(), fh, indent=2)
+        write_atomic(json_path, json.dumps(result.to_dict(), indent=2), force, field="--json")
         click.echo(f"numbers: {json_path}")

@@ -60,11 +60,15 @@ def describe(data: object, path: str) -> str:
 @click.option("--dpi", default=120, show_default=True, type=click.IntRange(10, 1200), help="Resolution (PNG).")
 @click.option("--engine", type=click.Choice(["highs", "fast"]), default="highs", show_default=True,
               help="LP engine.")
-def plot(grasp_file: str, output: str, no_motion: bool, title: str | None, dpi: int, engine: str) -> None:
+@click.option("--force", is_flag=True, help="Overwrite an existing output file (or replace a symbolic link itself).")
+def plot(grasp_file: str, output: str, no_motion: bool, title: str | None, dpi: int, engine: str,
+         force: bool) -> None:
     """Draw the grasp in GRASP: contacts, force-scaled normals, gravity and the predicted motion."""
+    from ...atomic import check_output_target
     from ...plotting.grasp_plot import check_image_path, save_grasp_plot
 
     check_image_path(output, "-o")  # before the (slower) analysis
+    check_output_target(output, "-o", force)
     grasp = load_grasp(grasp_file)
     motion = None
     if not no_motion:
@@ -72,7 +76,11 @@ def plot(grasp_file: str, output: str, no_motion: bool, title: str | None, dpi: 
 
         motion = predict_motion(grasp, engine=engine)
     try:
-        data = save_grasp_plot(grasp, output, motion, title=title, dpi=dpi)
+        data = save_grasp_plot(grasp, output, motion, title=title, dpi=dpi, force=force)
+    except GraspInputError as exc:
+        if exc.field != "path":
+            raise
+        raise GraspInputError("-o", exc.problem) from None
     except OSError as exc:
         raise GraspInputError("-o", f"cannot write {output!r}: {exc.strerror or exc}") from exc
     click.echo(describe(data, output))

@@ -6,7 +6,8 @@ import json
 
 import click
 
-from ...validation import writable_output_path
+from ...atomic import writable_output_path
+from ...validation import GraspInputError
 
 __all__ = ["simulate"]
 
@@ -26,14 +27,15 @@ def _vec(a: object) -> str:
 @click.option("--gif", "gif", type=click.Path(dir_okay=False, path_type=str), default=None,
               help="Write an animation of the run to this GIF file.")
 @click.option("--table/--no-table", default=True, show_default=True, help="Print the step table (text output).")
-def simulate(scene_file: str, as_json: bool, steps: int | None, gif: str | None, table: bool) -> None:
+@click.option("--force", is_flag=True, help="Overwrite an existing output file (or replace a symbolic link itself).")
+def simulate(scene_file: str, as_json: bool, steps: int | None, gif: str | None, table: bool, force: bool) -> None:
     """Simulate SCENE (a scene JSON file, see docs/scenes.md) and print the outcome: why it
     stopped, the steps, the indeterminate counts and the final pose (or --json)."""
     from ...files.scene_file import load_scene
     from ...simulation.simulate import simulate as run
 
     if gif is not None:
-        writable_output_path(gif, "--gif", (".gif",))
+        writable_output_path(gif, "--gif", (".gif",), force)
     scene = load_scene(scene_file)
     result = run(scene, steps=steps)
     if gif is not None:
@@ -41,7 +43,12 @@ def simulate(scene_file: str, as_json: bool, steps: int | None, gif: str | None,
             from ...plotting.animate import write_gif
         except ImportError:
             raise click.ClickException("--gif: plotting is not available") from None
-        write_gif(result, scene, gif)
+        try:
+            write_gif(result, scene, gif, force=force)
+        except GraspInputError as exc:
+            if exc.field != "path":
+                raise
+            raise GraspInputError("--gif", exc.problem) from None
     if as_json:
         click.echo(json.dumps(result.to_dict()))
         return
