@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from quasigrasp.core import linalg
@@ -49,6 +49,8 @@ def _lapack_rank(a: np.ndarray, rtol: float) -> int:
 @given(seed=st.integers(0, 2**32 - 1))
 def test_singular_values_match_lapack(engine: str, seed: int) -> None:
     a = _matrix(seed)
+    # interpreted, svd_rows itself runs as Python loops (the core calls LAPACK instead): small shapes
+    assume(engine == "compiled" or max(a.shape) <= 12)
     k = a.shape[0]
     vt = np.empty((k, k))
     s = _fn("svd_rows", engine)(a, vt)
