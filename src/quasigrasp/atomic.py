@@ -31,14 +31,15 @@ from pathlib import Path
 
 from .validation import GraspInputError, clip
 
-__all__ = ["check_output_target", "writable_output_path", "write_atomic"]
+__all__ = ["check_output_target", "file_kind", "writable_output_path", "write_atomic"]
 
 #: what :func:`write_atomic` writes: text (UTF-8), bytes, or a function that writes the file
 #: whose path (a str, with the target's suffix) it is given
 Payload = str | bytes | Callable[[str], object]
 
 
-def _kind(mode: int) -> str:
+def file_kind(mode: int) -> str:
+    """What a file that is not a regular one is, for messages ("a FIFO", "a directory", ...)."""
     if stat.S_ISDIR(mode):
         return "a directory"
     if stat.S_ISFIFO(mode):
@@ -49,7 +50,7 @@ def _kind(mode: int) -> str:
         return "a block device"
     if stat.S_ISSOCK(mode):
         return "a socket"
-    return "not a regular file"
+    return "of an unknown kind"
 
 
 def check_output_target(path: str | Path, field: str = "path", force: bool = False) -> Path:
@@ -73,7 +74,7 @@ def check_output_target(path: str | Path, field: str = "path", force: bool = Fal
             raise GraspInputError(field, f"{p}: is a symbolic link (use --force to replace the link itself)")
         return p
     if not (stat.S_ISREG(mode) or stat.S_ISFIFO(mode)):
-        raise GraspInputError(field, f"{p}: not a regular file ({_kind(mode)})")
+        raise GraspInputError(field, f"{p}: not a regular file ({file_kind(mode)})")
     if not force:
         raise GraspInputError(field, f"{p}: exists (use --force to overwrite)")
     return p

@@ -48,6 +48,7 @@ import stat
 from pathlib import Path
 from typing import Any
 
+from ..atomic import file_kind
 from ..validation import GraspInputError, clip
 
 __all__ = ["MAX_INPUT_BYTES", "decode_utf8", "parse_json", "read_bytes", "read_text"]
@@ -60,23 +61,9 @@ def _prefix(where: str) -> str:
     return f"{where}: " if where else ""
 
 
-def _file_kind(mode: int) -> str:
-    if stat.S_ISDIR(mode):
-        return "a directory"
-    if stat.S_ISFIFO(mode):
-        return "a FIFO"
-    if stat.S_ISCHR(mode):
-        return "a character device"
-    if stat.S_ISBLK(mode):
-        return "a block device"
-    if stat.S_ISSOCK(mode):
-        return "a socket"
-    return "of an unknown kind"
-
-
 def _check_regular(p: Path, st: os.stat_result, field: str) -> None:
     if not stat.S_ISREG(st.st_mode):
-        raise GraspInputError(field, f"{p}: not a regular file ({_file_kind(st.st_mode)})")
+        raise GraspInputError(field, f"{p}: not a regular file ({file_kind(st.st_mode)})")
     if st.st_size > MAX_INPUT_BYTES:
         raise GraspInputError(field, f"{p}: too large ({st.st_size} bytes; at most {MAX_INPUT_BYTES} are read)")
 
