@@ -97,7 +97,7 @@ def _array(value: ArrayLike, field: str) -> FloatArray:
     if arr.dtype == object or arr.dtype.kind not in "biuf":
         kind = "complex numbers" if arr.dtype.kind == "c" else "not a rectangular array of real numbers"
         raise GraspInputError(field, f"expected real numbers, got {kind}")
-    arr = np.ascontiguousarray(arr, dtype=np.float64)  # C order: the compiled kernels' one signature
+    arr = np.array(arr, dtype=np.float64, order="C")  # a writable C-ordered copy: the compiled kernels' one type
     if not np.all(np.isfinite(arr)):
         raise GraspInputError(field, "contains non-finite numbers")
     if arr.size and float(np.abs(arr).max()) > MAX_MAGNITUDE:

@@ -531,24 +531,25 @@ class Grasp:
         if cached is not None:
             return cached
         n_q, n_c = self.wrench_matrix.shape
-        w = np.ascontiguousarray(self.wrench_matrix)
+        # writable C-ordered copies (a few floats): the compiled core then sees the one array
+        # type its cache was filled with, and compiles nothing in the user's face
+        w = np.array(self.wrench_matrix, order="C")
+        g, b = self.external_wrench.copy(), self.hand_normal_velocity.copy()
         wn, gn, bn, rows = np.empty((n_q, n_c)), np.empty(n_q), np.empty(n_c), np.empty(n_q)
         no_length = self.tolerances.no_length
         compiled = is_active()
         if self.points is None:
             run = core_scaling.scale_problem if compiled else interpreted(core_scaling.scale_problem)
-            length, force, vel = run(w, self.external_wrench, self.hand_normal_velocity, 0.0, no_length, wn, gn, bn,
-                                     rows)
+            length, force, vel = run(w, g, b, 0.0, no_length, wn, gn, bn, rows)
             twist_map, center = np.diag(rows), None
         else:
             run = core_scaling.normalize_contacts if compiled else interpreted(core_scaling.normalize_contacts)
             dim = self.points.shape[1]
-            ref = np.zeros(dim) if self.reference_point is None else self.reference_point
-            com = np.zeros(0) if self.gravity is None else self.gravity.center_of_mass
+            ref = np.zeros(dim) if self.reference_point is None else np.array(self.reference_point, dtype=np.float64)
+            com = np.zeros(0) if self.gravity is None else np.array(self.gravity.center_of_mass, dtype=np.float64)
             twist_map, center = np.empty((n_q, n_q)), np.empty(dim)
-            length, force, vel = run(w, self.external_wrench, self.hand_normal_velocity,
-                                     np.ascontiguousarray(self.points), ref, com, no_length, wn, gn, bn, rows,
-                                     twist_map, center)
+            length, force, vel = run(w, g, b, np.array(self.points, dtype=np.float64, order="C"), ref, com, no_length,
+                                     wn, gn, bn, rows, twist_map, center)
         result = NormalizedGrasp(wn, gn, bn, length, force, vel, rows, twist_map, center)
         object.__setattr__(self, "_normalized", result)
         return result

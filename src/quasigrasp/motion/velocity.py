@@ -106,10 +106,11 @@ def tie_break_factor(grasp: Grasp, ng: NormalizedGrasp, tie_break: str) -> tuple
             mass = grasp.gravity.mass_matrix(ng.center)
             assert mass is not None
             scale = ng.velocity_scale * ng.row_scale
-            return np.linalg.cholesky(mass).T * scale[None, :], "least_kinetic_energy"
+            return np.ascontiguousarray(np.linalg.cholesky(mass).T * scale[None, :]), "least_kinetic_energy"
         mass = grasp.mass_matrix
         assert mass is not None
-        return np.linalg.cholesky(mass).T @ (ng.velocity_scale * ng.twist_map), "least_kinetic_energy"
+        return np.ascontiguousarray(np.linalg.cholesky(mass).T @ (ng.velocity_scale * ng.twist_map)), \
+            "least_kinetic_energy"
     if tie_break == "kinetic_energy":
         raise GraspInputError("tie_break", "kinetic_energy needs gravity with mass and inertia (gravity.inertia)")
     return np.ascontiguousarray(ng.velocity_scale * ng.twist_map), "least_norm"
@@ -126,7 +127,8 @@ def run_core_motion(grasp: Grasp, ng: NormalizedGrasp, r_factor: FloatArray, eng
     info = np.empty(core.INFO_SIZE, dtype=np.int64)
     status = run_core(core.motion_single, engine, ng.wrench_matrix, ng.external_wrench, ng.hand_normal_velocity,
                       r_factor, grasp.tolerances.as_array(), extras, tie_break_lp, ng.twist_map, ng.velocity_scale,
-                      ng.force_scale, grasp.external_wrench, grasp.hand_normal_velocity, fout, bout, info)
+                      ng.force_scale, grasp.external_wrench.copy(), grasp.hand_normal_velocity.copy(), fout, bout,
+                      info)  # copies: writable arrays, the type the compiled cache holds
     return int(status), fout, bout, info
 
 
