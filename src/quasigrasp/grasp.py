@@ -216,6 +216,8 @@ class NormalizedGrasp:
     row_scale: FloatArray  # the diagonal of D
     twist_map: FloatArray  # S^T D
     center: FloatArray | None = None  # the point the normalised moments are taken about
+    #: writable copies of the grasp's physical g_ext and J_n theta_dot, for the compiled core
+    physical_arrays: tuple[FloatArray, FloatArray] | None = field(default=None, repr=False, compare=False)
 
     def twist_to_physical(self, twist: FloatArray) -> FloatArray:
         """q_dot of the normalised problem (a vector, or twists as columns) in physical units."""
@@ -550,7 +552,7 @@ class Grasp:
             twist_map, center = np.empty((n_q, n_q)), np.empty(dim)
             length, force, vel = run(w, g, b, np.array(self.points, dtype=np.float64, order="C"), ref, com, no_length,
                                      wn, gn, bn, rows, twist_map, center)
-        result = NormalizedGrasp(wn, gn, bn, length, force, vel, rows, twist_map, center)
+        result = NormalizedGrasp(wn, gn, bn, length, force, vel, rows, twist_map, center, (g, b))
         object.__setattr__(self, "_normalized", result)
         return result
 

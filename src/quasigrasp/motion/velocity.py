@@ -116,6 +116,13 @@ def tie_break_factor(grasp: Grasp, ng: NormalizedGrasp, tie_break: str) -> tuple
     return np.ascontiguousarray(ng.velocity_scale * ng.twist_map), "least_norm"
 
 
+def _physical(grasp: Grasp, ng: NormalizedGrasp) -> tuple[FloatArray, FloatArray]:
+    """The grasp's g_ext and J_n theta_dot as writable arrays (the type the compiled cache holds)."""
+    if ng.physical_arrays is not None:
+        return ng.physical_arrays
+    return grasp.external_wrench.copy(), grasp.hand_normal_velocity.copy()
+
+
 def run_core_motion(grasp: Grasp, ng: NormalizedGrasp, r_factor: FloatArray, engine: str, extras: bool,
                     tie_break_lp: bool) -> tuple[int, FloatArray, NDArray[np.bool_], NDArray[np.int64]]:
     """:func:`quasigrasp.core.motion.motion_single` on ``engine`` ("fast" or "highs"), HiGHS taking
@@ -127,8 +134,7 @@ def run_core_motion(grasp: Grasp, ng: NormalizedGrasp, r_factor: FloatArray, eng
     info = np.empty(core.INFO_SIZE, dtype=np.int64)
     status = run_core(core.motion_single, engine, ng.wrench_matrix, ng.external_wrench, ng.hand_normal_velocity,
                       r_factor, grasp.tolerances.as_array(), extras, tie_break_lp, ng.twist_map, ng.velocity_scale,
-                      ng.force_scale, grasp.external_wrench.copy(), grasp.hand_normal_velocity.copy(), fout, bout,
-                      info)  # copies: writable arrays, the type the compiled cache holds
+                      ng.force_scale, *_physical(grasp, ng), fout, bout, info)
     return int(status), fout, bout, info
 
 
