@@ -24,7 +24,6 @@ model (``max c_i  s.t.  W c = 0,  0 <= c <= 1`` for each contact i, as
 from __future__ import annotations
 
 import argparse
-import os
 import statistics
 import sys
 import time
@@ -34,7 +33,7 @@ from concurrent.futures import ThreadPoolExecutor
 import highspy
 import numpy as np
 
-from quasigrasp.lp.highs import solve_highs_arrays, solve_highs_costs
+from quasigrasp.lp.highs import _new_highs, solve_highs_arrays, solve_highs_costs
 from quasigrasp.reproduction.experiment_draw import draw_grasps
 
 Arrays = tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]
@@ -48,7 +47,6 @@ _OLD_STRATEGIES: tuple[dict[str, object], ...] = (
     {"presolve": "off", "solver": "simplex", "simplex_strategy": 4},
     {"presolve": "on", "solver": "simplex"},
 )
-_banner_silenced = False
 
 
 def _old_to_highs(c: np.ndarray, a: np.ndarray, rl: np.ndarray, ru: np.ndarray, cl: np.ndarray,
@@ -73,21 +71,8 @@ def _old_to_highs(c: np.ndarray, a: np.ndarray, rl: np.ndarray, ru: np.ndarray, 
 
 
 def _old_new_highs() -> highspy.Highs:
-    global _banner_silenced
-    if _banner_silenced:
-        return highspy.Highs()
-    sys.stdout.flush()
-    saved = os.dup(1)
-    devnull = os.open(os.devnull, os.O_WRONLY)
-    try:
-        os.dup2(devnull, 1)
-        h = highspy.Highs()
-    finally:
-        os.dup2(saved, 1)
-        os.close(saved)
-        os.close(devnull)
-    _banner_silenced = True
-    return h
+    """A new silent Highs object per LP: the old way (the silencing is the library's own)."""
+    return _new_highs()
 
 
 def _old_run(model: highspy.HighsLp) -> tuple[highspy.Highs, highspy.HighsModelStatus]:
