@@ -24,7 +24,10 @@ absolute tolerances below apply to numbers of order one.
 ``pinv_cutoff``        singular values below this times sigma_max are dropped in ``W^+``
                        (numpy's ``pinv`` default).
 ``roundoff``           reported numbers below this (relative) are printed as exactly 0, and a
-                       least-distance program whose residual is below it is infeasible.
+                       least-distance program whose residual is below it is infeasible; a
+                       hand's normal velocity below this times the hand's speed is exactly 0
+                       (:func:`quasigrasp.grasp.clean_roundoff`); entries below this times
+                       the largest are zero when a matrix is checked for symmetry.
 ``no_length``          a grasp in matrix form whose moments are at most this times its forces
                        has no length (L = 1): pure forces, or normals through one point.
 ``twist_roundoff``     entries of a twist mapped back to physical units below this times its
@@ -33,31 +36,62 @@ absolute tolerances below apply to numbers of order one.
 ``iteration_base``,    the dense simplex stops after ``base + per_variable * (m + n)``
 ``iterations_per_      iterations (then HiGHS takes over).
 variable``
+``symmetry``           a matrix that must be symmetric (a spatial inertia, a batch's mass
+                       matrices) is when it equals its transpose to this, relative (and to
+                       ``roundoff`` times its largest entry).
+``same_twist``         two (normalised) twists that agree to this times 1 + the largest entry
+                       of one are the same velocity (the classical approach's solutions).
+``nnls_iterations_     NNLS outside the compiled core (scipy's in the classical approach,
+per_variable``         :func:`quasigrasp.motion.least_norm.nnls`) stops after this times
+                       (rows + columns) iterations.
 =====================  =======================================================================
 
 Inside the compiled core the tolerances travel as the array :meth:`Tolerances.as_array`,
 indexed by the constants ``RANK``, ``FEASIBILITY``, ``POSITIVE``, ``OPTIMALITY``,
-``EQUILIBRIUM``, ``PINV_CUTOFF``, ``ROUNDOFF``, ``NO_LENGTH`` and ``TWIST_ROUNDOFF`` of this module.
+``EQUILIBRIUM``, ``PINV_CUTOFF``, ``ROUNDOFF``, ``NO_LENGTH`` and ``TWIST_ROUNDOFF`` of this module
+(the fields after ``twist_roundoff`` are not part of it).
+
+The layers above the analyses decide zero, equality and convergence by the policies of this
+module too, one frozen dataclass each, reached through one module constant each:
+
+* :data:`GEOMETRY_TOLERANCES` (:class:`GeometryTolerances`): shapes, contacts and their
+  normal cones (:mod:`quasigrasp.geometry`);
+* :data:`SIMULATION_TOLERANCES` (:class:`SimulationTolerances`): the simulator, its hand
+  kinematics and projection (:mod:`quasigrasp.hand.kinematics`), the second-order check
+  (:mod:`quasigrasp.motion.second_order`) and the simulation study;
+* :data:`DISPLAY_TOLERANCES` (:class:`DisplayTolerances`): the drawings and the comparison
+  with the paper's printed values;
+* :data:`SIMPLEX_TOLERANCES` (:class:`SimplexTolerances`): how the dense simplex pivots.
+
+A numeric literal below 1e-3 anywhere else in the package is a test failure
+(``tests/test_tolerance_policy.py``).
 
 >>> DEFAULT_TOLERANCES.positive
 1e-09
+>>> GEOMETRY_TOLERANCES.contact, SIMULATION_TOLERANCES.contact
+(1e-09, 1e-06)
 """
 
 from __future__ import annotations
 
+import dataclasses
+import math
 from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["DEFAULT_TOLERANCES", "EQUILIBRIUM", "FEASIBILITY", "NO_LENGTH", "N_FLOATS", "OPTIMALITY", "PINV_CUTOFF",
-           "POSITIVE", "RANK", "ROUNDOFF", "SIMPLEX_TOLERANCES", "TWIST_ROUNDOFF", "SimplexTolerances",
-           "Tolerances"]
+__all__ = ["DEFAULT_TOLERANCES", "DISPLAY_TOLERANCES", "EQUILIBRIUM", "FEASIBILITY", "GEOMETRY_TOLERANCES",
+           "NO_LENGTH", "N_FLOATS", "OPTIMALITY", "PINV_CUTOFF", "POSITIVE", "RANK", "ROUNDOFF",
+           "SIMPLEX_TOLERANCES", "SIMULATION_TOLERANCES", "TWIST_ROUNDOFF", "DisplayTolerances",
+           "GeometryTolerances", "SimplexTolerances", "SimulationTolerances", "Tolerances"]
 
 _FLOATS = ("rank", "feasibility", "positive", "optimality", "equilibrium", "pinv_cutoff", "roundoff", "no_length",
            "twist_roundoff")
 RANK, FEASIBILITY, POSITIVE, OPTIMALITY, EQUILIBRIUM, PINV_CUTOFF, ROUNDOFF, NO_LENGTH, TWIST_ROUNDOFF = range(9)
 #: the length of :meth:`Tolerances.as_array`
 N_FLOATS = len(_FLOATS)
+# the float fields after twist_roundoff (not in as_array), also numbers in (0, 1)
+_MORE_FLOATS = ("symmetry", "same_twist")
 
 
 @dataclass(frozen=True, slots=True)
@@ -76,16 +110,20 @@ class Tolerances:
     bland_after: int = 20
     iteration_base: int = 200
     iterations_per_variable: int = 50
+    symmetry: float = 1e-9
+    same_twist: float = 1e-9
+    nnls_iterations_per_variable: int = 50
 
     def __post_init__(self) -> None:
-        for name in _FLOATS:
+        for name in _FLOATS + _MORE_FLOATS:
             value = getattr(self, name)
             if isinstance(value, bool) or not (isinstance(value, float | int) and 0.0 < float(value) < 1.0):
                 raise ValueError(f"tolerances.{name} must be a number in (0, 1), got {value!r}")
-        for name in ("bland_after", "iteration_base", "iterations_per_variable"):
+        for name in ("bland_after", "iteration_base", "iterations_per_variable", "nnls_iterations_per_variable"):
             value = getattr(self, name)
-            if isinstance(value, bool) or not isinstance(value, int) or not 0 <= value <= 10**6:
-                raise ValueError(f"tolerances.{name} must be an integer in [0, 1e6], got {value!r}")
+            low = 1 if name == "nnls_iterations_per_variable" else 0
+            if isinstance(value, bool) or not isinstance(value, int) or not low <= value <= 10**6:
+                raise ValueError(f"tolerances.{name} must be an integer in [{low}, 1e6], got {value!r}")
 
     def as_array(self) -> np.ndarray:
         """The float tolerances as the array the compiled core takes (indices of this module).
@@ -102,6 +140,182 @@ class Tolerances:
 _ARRAYS: dict[Tolerances, np.ndarray] = {}
 
 DEFAULT_TOLERANCES = Tolerances()
+
+
+def _check_policy(policy: object) -> None:
+    """Every float field of a policy a finite number > 0, every int field an integer >= 1."""
+    for f in dataclasses.fields(policy):  # type: ignore[arg-type]
+        value = getattr(policy, f.name)
+        kind = type(f.default)
+        ok = not isinstance(value, bool) and (
+            (isinstance(value, int) and value >= 1) if kind is int
+            else (isinstance(value, float | int) and math.isfinite(value) and value > 0.0))
+        if not ok:
+            what = "an integer >= 1" if kind is int else "a finite number > 0"
+            raise ValueError(f"{type(policy).__name__}.{f.name} must be {what}, got {value!r}")
+
+
+@dataclass(frozen=True, slots=True)
+class GeometryTolerances:
+    """Tolerances of the shapes and their contacts (:mod:`quasigrasp.geometry`), in the units
+    of the geometry unless said to be relative.
+
+    =================  ==================================================================
+    ``contact``        the default contact tolerance of the geometry queries (a length,
+                       ``DEFAULT_CONTACT_TOLERANCE``): a gap at most this is a contact, a
+                       penetration deeper than this is flagged
+    ``cone``           a unit normal is in a normal cone when its cosine with a lone ray is
+                       above ``1 - cone`` or its cross products with a planar cone's two
+                       rays are at least ``-cone``; two rays whose cross product is at most
+                       this are one ray
+    ``cone_residual``  a spatial normal cone holds a unit normal when the NNLS residual of
+                       writing it from the cone's rows is at most this
+    ``same_normal``    two faces of a mesh whose unit normals have ``1 - cos`` at most this
+                       are one plane
+    ``coincident``     relative to the size (largest coordinate + 1): points of a mesh closer
+                       than this are one point; a point whose C-function of a polyhedron's
+                       facet is at least ``-coincident`` lies on that facet
+    ``plane``          a polyhedron's facets are one face when their unit normals agree to
+                       this and their offsets to this times the size
+    ``on_facet``       a polyhedron's vertex within this times the size of a face's plane
+                       belongs to the face
+    ``interior``       a Chebyshev radius at most this: the halfspaces bound no interior
+    ``rotation``       a 3 x 3 matrix with ``R^T R`` equal to I to this is orthonormal
+    ``degenerate``     relative to a polygon's size: an edge at most this long joins
+                       coincident vertices, a turn (cross product of edges) at most this
+                       times the size squared makes collinear edges; a centre of mass within
+                       this (times the largest coordinate) of the outline is inside it
+    ``winding``        a convex outline's total turning equals 2 pi to this (radians), else it
+                       winds more than once
+    ``angle``          two planar normal cones whose arcs meet within this (radians) intersect
+    =================  ==================================================================
+    """
+
+    contact: float = 1e-9
+    cone: float = 1e-9
+    cone_residual: float = 1e-7
+    same_normal: float = 1e-9
+    coincident: float = 1e-9
+    plane: float = 1e-8
+    on_facet: float = 1e-7
+    interior: float = 1e-12
+    rotation: float = 1e-9
+    degenerate: float = 1e-12
+    winding: float = 1e-6
+    angle: float = 1e-12
+
+    def __post_init__(self) -> None:
+        _check_policy(self)
+
+
+GEOMETRY_TOLERANCES = GeometryTolerances()
+
+
+@dataclass(frozen=True, slots=True)
+class SimulationTolerances:
+    """Tolerances and iteration limits of the simulator (:mod:`quasigrasp.simulation`), its
+    kinematics (:mod:`quasigrasp.hand.kinematics`), the second-order check
+    (:mod:`quasigrasp.motion.second_order`) and the simulation study.
+
+    ===========================  ==========================================================
+    ``contact``                  the default contact tolerance of scenes and the study's (a
+                                 length, ``DEFAULT_SCENE_TOLERANCE``)
+    ``time``                     the trajectory segment at time t is the one at ``t + time``;
+                                 a run at ``t >= end - time * max(1, |end|)`` has ended
+    ``duration``                 relative to the trajectory's duration: ``n_steps`` rounds
+                                 ``duration / step - this`` up, a remainder below this times
+                                 ``max(1, duration)`` is no step (the run snaps to the end);
+                                 waypoints closer than this times ``max(1, |t|)`` are one
+    ``zero_normal``              a normal-cone bisector shorter than this: no normal
+                                 (interlocked corners)
+    ``projection``               the projection closes maintained gaps to this times the
+                                 contact tolerance
+    ``bisection_width``          the bisection of a step towards a forming contact stops when
+                                 its bracket (a fraction of the step) is narrower than this
+    ``shortest_step``            a bisected step shorter than this fraction is not taken (the
+                                 step is halved instead)
+    ``max_halvings``             halvings of a step whose projection fails, before giving up
+    ``max_bisections``           bisections of a step towards a forming contact
+    ``max_turn``                 radians an object may turn in one step (the projection stays
+                                 in its basin)
+    ``small_angle``              a twist held for dt that turns by less than this (radians)
+                                 is a translation
+    ``jacobian_step``            the central-difference step of the gaps' Jacobian, times the
+                                 object's size
+    ``rcond``                    the least-squares cut-off of a Gauss-Newton correction
+    ``divergence``               a Gauss-Newton iterate whose worst gap exceeds this times
+                                 the previous one (plus the tolerance) diverges
+    ``projection_iterations``    Gauss-Newton iterations of one projection (default)
+    ``displacement``             the second-order check's finite displacement, relative to
+                                 the object's size (``eps``)
+    ``flat``                     eigenvalues of the dimensionless potential-energy Hessian
+                                 within this are zero (``flat_tol``)
+    ``second_order_projection``  the second-order check projects onto the active contacts to
+                                 this times the object's size
+    ``second_order_iterations``  Gauss-Newton iterations of those projections
+    ``min_size``                 the least size of a bare grasp (contacts and centre of mass
+                                 all at the reference point)
+    ``closing``                  the study closes a fingertip onto the object until its gap
+                                 is at most this times the contact tolerance
+    ``closing_iterations``       bisections of that closing
+    ===========================  ==========================================================
+    """
+
+    contact: float = 1e-6
+    time: float = 1e-12
+    duration: float = 1e-9
+    zero_normal: float = 1e-12
+    projection: float = 1e-3
+    bisection_width: float = 1e-9
+    shortest_step: float = 1e-6
+    max_halvings: int = 6
+    max_bisections: int = 40
+    max_turn: float = 0.05
+    small_angle: float = 1e-12
+    jacobian_step: float = 1e-7
+    rcond: float = 1e-10
+    divergence: float = 2.0
+    projection_iterations: int = 12
+    displacement: float = 1e-3
+    flat: float = 1e-6
+    second_order_projection: float = 1e-12
+    second_order_iterations: int = 30
+    min_size: float = 1e-12
+    closing: float = 0.1
+    closing_iterations: int = 80
+
+    def __post_init__(self) -> None:
+        _check_policy(self)
+
+
+SIMULATION_TOLERANCES = SimulationTolerances()
+
+
+@dataclass(frozen=True, slots=True)
+class DisplayTolerances:
+    """Tolerances of the drawings (:mod:`quasigrasp.plotting`) and of the comparison with the
+    paper's printed values (``quasigrasp paper``).
+
+    ===============  ====================================================================
+    ``translation``  a twist with ``|w| L <= translation * |v|`` is drawn as a translation
+    ``extent``       a drawing whose extent is below this (in its units) is drawn at this
+                     extent
+    ``printed_d``    Table I's d agrees with the printed one (three decimals) within this
+    ``printed``      Table II's objective and null-space intensities agree with the
+                     printed ones within this
+    ===============  ====================================================================
+    """
+
+    translation: float = 1e-9
+    extent: float = 1e-9
+    printed_d: float = 0.005
+    printed: float = 1e-6
+
+    def __post_init__(self) -> None:
+        _check_policy(self)
+
+
+DISPLAY_TOLERANCES = DisplayTolerances()
 
 
 @dataclass(frozen=True, slots=True)

@@ -30,6 +30,7 @@ from quasigrasp.cli import main
 from quasigrasp.closure import Normalization
 from quasigrasp.geometry.polygon import ConvexPolygon
 from quasigrasp.hand import Finger
+from quasigrasp.reproduction import study as qg_study
 from quasigrasp.validation import GraspInputError
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -755,18 +756,20 @@ def test_simulate_gif_error_names_option(tmp_path, capsys):
 def test_study_bad_options(capsys, args):
     rc, out, lines = run_cli(["study", *args], capsys)
     assert_bad_input(rc, out, lines)
-    if args != ["--tilt", "nan"]:  # that one names another field: test_study_nan_tilt_names_the_option
-        assert f"'{args[0]}'" in lines[0], lines  # the option is named
+    assert f"'{args[0]}'" in lines[0], lines  # the option is named (--tilt nan too)
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "study --tilt nan is refused as 'quasigrasp: error: max_tilt: must be a number in [0, 1] (radians), got nan': "
-    "it names run_study's parameter max_tilt, not the option --tilt (every other bad --tilt gets click's "
-    "\"Invalid value for '--tilt': ...\"); click.FloatRange lets NaN through and the draw refuses it"))
+@xf("study --tilt nan was refused as 'quasigrasp: error: max_tilt: must be a number in [0, 1] (radians), got nan': "
+    "it named run_study's parameter max_tilt, not the option --tilt (every other bad --tilt gets click's "
+    "\"Invalid value for '--tilt': ...\"); click.FloatRange lets NaN through and the draw refused it")
 def test_study_nan_tilt_names_the_option(capsys):
     rc, out, lines = run_cli(["study", "--tilt", "nan"], capsys)
     assert_bad_input(rc, out, lines)
-    assert "--tilt" in lines[0], lines
+    assert lines[0].startswith("quasigrasp: error: Invalid value for '--tilt': nan "), lines
+    # the Python API keeps naming its own parameter
+    with pytest.raises(GraspInputError) as info:
+        qg_study.run_study(1, 1, max_tilt=NAN)
+    assert info.value.field == "max_tilt"
 
 
 @pytest.mark.parametrize("args", [["--quick", "--per-nc", "0"], ["--per-nc", "-5"], ["--seed", "x"],

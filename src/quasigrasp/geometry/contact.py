@@ -31,6 +31,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from ..tolerances import GEOMETRY_TOLERANCES
 from ..validation import GraspInputError, as_vector
 
 __all__ = ["DEFAULT_CONTACT_TOLERANCE", "Contact"]
@@ -38,10 +39,11 @@ __all__ = ["DEFAULT_CONTACT_TOLERANCE", "Contact"]
 FloatArray = NDArray[np.float64]
 
 #: Default geometric contact tolerance (a length, in the units of the geometry): a gap of at
-#: most this counts as contact, a penetration deeper than this is flagged.
-DEFAULT_CONTACT_TOLERANCE = 1e-9
+#: most this counts as contact, a penetration deeper than this is flagged
+#: (:attr:`quasigrasp.tolerances.GeometryTolerances.contact`).
+DEFAULT_CONTACT_TOLERANCE = GEOMETRY_TOLERANCES.contact
 
-_CONE_SLACK = 1e-9  # relative slack when testing a chosen normal against a normal cone
+_CONE_SLACK = GEOMETRY_TOLERANCES.cone  # relative slack when testing a chosen normal against a normal cone
 
 
 @dataclass(frozen=True, eq=False)
@@ -129,4 +131,4 @@ def _in_cone(n: FloatArray, generators: FloatArray) -> bool:
     from scipy.optimize import nnls
 
     _, residual = nnls(generators.T, n)
-    return bool(residual <= 1e-7)
+    return bool(residual <= GEOMETRY_TOLERANCES.cone_residual)

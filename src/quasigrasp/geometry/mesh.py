@@ -28,6 +28,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from ..tolerances import GEOMETRY_TOLERANCES
 from ..validation import GraspInputError, as_positive_number, as_vector
 from .contact import DEFAULT_CONTACT_TOLERANCE, Contact
 from .polyhedron import as_pose_matrix
@@ -36,7 +37,7 @@ __all__ = ["box_mesh", "load_mesh", "mesh_contact"]
 
 FloatArray = NDArray[np.float64]
 
-_SAME_NORMAL = 1e-9  # face normals closer than this (1 - cos) are one plane
+_SAME_NORMAL = GEOMETRY_TOLERANCES.same_normal  # face normals closer than this (1 - cos) are one plane
 
 
 def _trimesh() -> Any:
@@ -110,7 +111,7 @@ def mesh_contact(
     d = float(dist[k])
     q = closest[k]
     scale = float(np.abs(tris).max()) + 1.0
-    near = np.flatnonzero(np.linalg.norm(closest - q, axis=1) <= 1e-9 * scale)
+    near = np.flatnonzero(np.linalg.norm(closest - q, axis=1) <= GEOMETRY_TOLERANCES.coincident * scale)
     normals: list[FloatArray] = []
     for f in near:
         n = np.asarray(mesh.face_normals[f], dtype=float)

@@ -43,6 +43,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from ..tolerances import GEOMETRY_TOLERANCES
 from ..validation import GraspInputError, as_matrix, as_positive_number, as_vector
 from .contact import DEFAULT_CONTACT_TOLERANCE, Contact
 
@@ -63,7 +64,7 @@ __all__ = [
 
 FloatArray = NDArray[np.float64]
 
-_CONVEXITY_RTOL = 1e-12  # turn cross products below this * (size)^2 count as collinear
+_CONVEXITY_RTOL = GEOMETRY_TOLERANCES.degenerate  # turn cross products below this * (size)^2 count as collinear
 
 
 # ---------------------------------------------------------------------------------- poses
@@ -191,7 +192,7 @@ class ConvexPolygon:
                 raise GraspInputError("vertices", f"not convex (turns the wrong way at vertex {i})")
         dots = np.einsum("ij,ij->i", np.roll(edges, 1, axis=0), edges)
         total_turning = float(np.sum(np.arctan2(turns, dots)))
-        if abs(total_turning - 2.0 * math.pi) > 1e-6:
+        if abs(total_turning - 2.0 * math.pi) > GEOMETRY_TOLERANCES.winding:
             raise GraspInputError("vertices", "self-intersecting outline (winds more than once)")
         v.setflags(write=False)
         object.__setattr__(self, "vertices", v)
@@ -455,7 +456,7 @@ def _intersect_cones(c1: FloatArray, c2: FloatArray) -> FloatArray:
     b0, wb = _arc(c2[0], c2[1])
     two_pi = 2.0 * math.pi
     d = (b0 - a0) % two_pi
-    slack = 1e-12
+    slack = GEOMETRY_TOLERANCES.angle
     if d <= wa + slack:
         lo, hi = d, min(wa, d + wb)
     elif d + wb >= two_pi - slack:

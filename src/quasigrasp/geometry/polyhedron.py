@@ -26,6 +26,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from ..tolerances import GEOMETRY_TOLERANCES
 from ..validation import GraspInputError, as_matrix, as_positive_number, as_vector
 from .contact import DEFAULT_CONTACT_TOLERANCE, Contact
 
@@ -33,7 +34,7 @@ __all__ = ["ConvexPolyhedron", "as_pose_matrix", "nearest_surface_contact", "pos
 
 FloatArray = NDArray[np.float64]
 
-_PLANE_RTOL = 1e-9  # facets whose planes agree to this (relative to the size) are merged
+_PLANE_RTOL = GEOMETRY_TOLERANCES.plane  # facets whose planes agree to this (relative to the size) are merged
 
 
 def pose_matrix(position: Any = (0.0, 0.0, 0.0), rotation: Any = None) -> FloatArray:
@@ -44,7 +45,7 @@ def pose_matrix(position: Any = (0.0, 0.0, 0.0), rotation: Any = None) -> FloatA
     """
     t = as_vector(position, "pose.position", length=3)
     r = np.eye(3) if rotation is None else as_matrix(rotation, "pose.rotation", 3, 3)
-    if not np.allclose(r.T @ r, np.eye(3), atol=1e-9) or np.linalg.det(r) <= 0:
+    if not np.allclose(r.T @ r, np.eye(3), atol=GEOMETRY_TOLERANCES.rotation) or np.linalg.det(r) <= 0:
         raise GraspInputError("pose.rotation", "must be a rotation matrix (orthonormal, det +1)")
     m = np.eye(4)
     m[:3, :3] = r
@@ -98,7 +99,7 @@ class ConvexPolyhedron:
         offsets: list[float] = []
         for row in eq:
             n, b = row[:3] / np.linalg.norm(row[:3]), -row[3] / np.linalg.norm(row[:3])
-            if not any(np.allclose(n, m, atol=_PLANE_RTOL * 10) and abs(b - c) <= _PLANE_RTOL * scale * 10
+            if not any(np.allclose(n, m, atol=_PLANE_RTOL) and abs(b - c) <= _PLANE_RTOL * scale
                        for m, c in zip(normals, offsets, strict=True)):
                 normals.append(n)
                 offsets.append(float(b))
@@ -106,7 +107,7 @@ class ConvexPolyhedron:
         off = np.array(offsets)
         faces: list[tuple[int, ...]] = []
         for n, b in zip(nrm, off, strict=True):
-            on = np.flatnonzero(np.abs(v @ n - b) <= 1e-7 * scale)
+            on = np.flatnonzero(np.abs(v @ n - b) <= GEOMETRY_TOLERANCES.on_facet * scale)
             center = v[on].mean(axis=0)
             e1 = v[on[0]] - center
             e1 /= np.linalg.norm(e1)
@@ -163,7 +164,7 @@ class ConvexPolyhedron:
         )
         if res.status == 3:
             raise GraspInputError("halfspaces", "the set is unbounded")
-        if res.status != 0 or res.x[3] <= 1e-12:
+        if res.status != 0 or res.x[3] <= GEOMETRY_TOLERANCES.interior:
             raise GraspInputError("halfspaces", "the set is empty or flat (no interior)")
         for axis in np.vstack([np.eye(3), -np.eye(3)]):
             r = linprog(-axis, A_ub=am, b_ub=bv, bounds=[(None, None)] * 3, method="highs")
@@ -259,7 +260,7 @@ def nearest_surface_contact(
 
     if gap > tol:  # clear of the surface: the feature holding q
         scale = float(np.abs(poly.vertices).max()) + 1.0
-        active = np.flatnonzero(poly.c_functions(q) >= -1e-9 * scale)
+        active = np.flatnonzero(poly.c_functions(q) >= -GEOMETRY_TOLERANCES.coincident * scale)
     else:
         active = np.flatnonzero(c >= -tol)
     if active.size == 0:  # deep inside

@@ -20,6 +20,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..geometry.polygon import ConvexPolygon, rotation_2d
+from ..tolerances import SIMULATION_TOLERANCES
 from .chain import PlanarHand
 from .contacts import HandContact, _link_vertex_contacts
 
@@ -38,7 +39,7 @@ def integrate_twist(pose: Any, twist: Any, dt: float) -> FloatArray:
     q = np.asarray(pose, dtype=float)
     v = np.asarray(twist, dtype=float)
     angle = float(v[2]) * dt
-    if abs(angle) < 1e-12:
+    if abs(angle) < SIMULATION_TOLERANCES.small_angle:
         return np.array([q[0] + v[0] * dt, q[1] + v[1] * dt, q[2] + angle])
     c = q[:2] + np.array([-v[1], v[0]]) / v[2]
     p = c + rotation_2d(angle) @ (q[:2] - c)
@@ -242,7 +243,7 @@ def project_pose(
     theta: Any,
     length: float,
     tol: float,
-    max_iterations: int = 12,
+    max_iterations: int = SIMULATION_TOLERANCES.projection_iterations,
     unilateral: Sequence[GapFunction] = (),
 ) -> tuple[FloatArray, bool, float]:
     """Gauss-Newton on the gaps: the pose near ``pose`` where every gap in ``gaps`` is ~0 and
@@ -273,7 +274,7 @@ def _gauss_newton(pose: FloatArray, gaps: Sequence[GapFunction], hand: Any, thet
     if not gaps:
         return q, True, 0.0
     scale = np.array([1.0, 1.0, 1.0 / length])
-    h = 1e-7 * length
+    h = SIMULATION_TOLERANCES.jacobian_step * length
 
     def residual(x: FloatArray) -> FloatArray:
         return np.array([g(x, hand, theta) for g in gaps])
@@ -288,11 +289,11 @@ def _gauss_newton(pose: FloatArray, gaps: Sequence[GapFunction], hand: Any, thet
             dq = np.zeros(3)
             dq[k] = h * scale[k]
             jac[:, k] = (residual(q + dq) - residual(q - dq)) / (2.0 * h)
-        step, *_ = np.linalg.lstsq(jac, -r, rcond=1e-10)
+        step, *_ = np.linalg.lstsq(jac, -r, rcond=SIMULATION_TOLERANCES.rcond)
         q_new = q + step * scale
         r_new = residual(q_new)
         worst_new = float(np.max(np.abs(r_new)))
-        if not math.isfinite(worst_new) or worst_new > 2.0 * worst + tol:
+        if not math.isfinite(worst_new) or worst_new > SIMULATION_TOLERANCES.divergence * worst + tol:
             return q, False, worst
         q, r, worst = q_new, r_new, worst_new
     return q, worst <= tol, worst

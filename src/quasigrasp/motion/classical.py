@@ -176,15 +176,17 @@ def _batched_svd(am: FloatArray, rtol: float) -> tuple[FloatArray, FloatArray, F
 
 
 def _slack_tol(a: FloatArray, q: FloatArray, b: FloatArray, tol: float) -> FloatArray:
-    """Per-contact tolerance ``tol (1 + |a||q| + |b|)``; q is (N, n_q)."""
-    return tol * (1.0 + np.abs(q) @ np.abs(a).T + np.abs(b)[None, :])
+    """Per-contact tolerance ``tol (1 + |a_i|^T |q| + |b_i|)``, the slack at which contact i is
+    tight: :func:`quasigrasp.core.motion.slack_tolerance` (the one rule, also the LP path's),
+    vectorised over the contacts (the rows of ``a``) and the points (q is (n_q,) or (N, n_q))."""
+    return tol * (1.0 + np.abs(q) @ np.abs(a).T + np.abs(b))
 
 
 def _equilibrium_one(wm: FloatArray, g: FloatArray, tol: Tolerances) -> FloatArray | None:
     """c >= 0 with ``wm c = -g`` by NNLS (dependent columns), or None."""
     if wm.shape[1] == 0:
         return np.zeros(0) if np.max(np.abs(g)) <= tol.feasibility else None
-    c, _ = nnls(wm, -g, maxiter=50 * (wm.shape[1] + wm.shape[0]))
+    c, _ = nnls(wm, -g, maxiter=tol.nnls_iterations_per_variable * (wm.shape[1] + wm.shape[0]))
     resid = np.abs(wm @ c + g)
     if np.all(resid <= tol.feasibility * (1.0 + np.abs(wm) @ c + np.abs(g))):
         return c
@@ -211,8 +213,7 @@ def _strict_lp(
         raise RuntimeError(f"classical kinematics LP: solver returned {sol.status.value} {sol.message}")
     q = q0 + nb @ sol.x[:p]
     slack = a_b @ q - b_b
-    thresh = tol.feasibility * (1.0 + np.abs(a_b) @ np.abs(q) + np.abs(b_b))
-    if not np.all(slack > thresh):
+    if not np.all(slack > _slack_tol(a_b, q, b_b, tol.feasibility)):
         return None
     return _towards(a_b, b_b, q, q0, tol)
 
@@ -223,7 +224,7 @@ def _towards(
     """Move the strictly separating point q towards q0 (the least-norm solution of the
     equalities) as far as keeps half its margin on every breaking contact."""
     slack = a_b @ q - b_b
-    thresh = tol.feasibility * (1.0 + np.abs(a_b) @ np.abs(q) + np.abs(b_b))
+    thresh = _slack_tol(a_b, q, b_b, tol.feasibility)
     d = q0 - q
     margin = slack - thresh
     rate = a_b @ d
@@ -233,7 +234,7 @@ def _towards(
         lam = min(1.0, float(np.min(0.5 * margin[shrinking] / -rate[shrinking])))
     q_near = q + lam * d
     slack_near = a_b @ q_near - b_b
-    if np.all(slack_near > tol.feasibility * (1.0 + np.abs(a_b) @ np.abs(q_near) + np.abs(b_b))):
+    if np.all(slack_near > _slack_tol(a_b, q_near, b_b, tol.feasibility)):
         return q_near
     return q
 
@@ -335,8 +336,7 @@ def _enumerate_all(
             if np.bitwise_and.reduce(masks[containing]) == m_bits:
                 q = points[containing].mean(axis=0)
                 sl = a[~m_mask] @ q - b[~m_mask]
-                thr = tol.feasibility * (1.0 + np.abs(a[~m_mask]) @ np.abs(q) + np.abs(b[~m_mask]))
-                if not np.all(sl > thr):
+                if not np.all(sl > _slack_tol(a[~m_mask], q, b[~m_mask], tol.feasibility)):
                     q = None
             if q is None:
                 q = _strict_lp(a[m_mask], a[~m_mask], b[~m_mask], q0_row, tol)
@@ -376,19 +376,24 @@ def _enumerate_square(
     return found, bool(np.any(kin))
 
 
-def _distinct_velocities(found: list[_Found]) -> int:
+def _same_twist(q: FloatArray, r: FloatArray, tol: Tolerances) -> bool:
+    """Whether two (normalised) velocities are one (``Tolerances.same_twist``)."""
+    return bool(np.max(np.abs(q - r)) <= tol.same_twist * (1.0 + np.max(np.abs(r))))
+
+
+def _distinct_velocities(found: list[_Found], tol: Tolerances) -> int:
     reps: list[FloatArray] = []
     for f in found:
-        if not any(np.max(np.abs(f.q - r)) <= 1e-9 * (1.0 + np.max(np.abs(r))) for r in reps):
+        if not any(_same_twist(f.q, r, tol) for r in reps):
             reps.append(f.q)
     return len(reps)
 
 
-def _status(found: list[_Found], any_kinematic: bool, variant: str) -> MotionStatus:
+def _status(found: list[_Found], any_kinematic: bool, variant: str, tol: Tolerances) -> MotionStatus:
     if not found:
         return MotionStatus.UNSTABLE if any_kinematic else MotionStatus.INFEASIBLE
     if variant == "square":
-        count = _distinct_velocities(found)
+        count = _distinct_velocities(found, tol)
         return MotionStatus.FIRST_ORDER_STABLE if count == 1 else MotionStatus.INDETERMINATE
     if len(found) == 1 and found[0].velocity_unique:
         return MotionStatus.FIRST_ORDER_STABLE
@@ -460,9 +465,9 @@ def classical_motion(
     rank_w = numerical_rank(w, tol.rank)
     _check_args(n_q, n_c, rank_w, variant, max_contacts, force)
     found, any_kin, checked = _run(w, g, b, variant, tol)
-    status = _status(found, any_kin, variant)
+    status = _status(found, any_kin, variant, tol)
     if variant == "square":
-        found = _dedupe_square(found)
+        found = _dedupe_square(found, tol)
     solutions = tuple(
         ClassicalSolution(
             tuple("maintained" if m else "breaking" for m in f.maintained),
@@ -490,11 +495,11 @@ def classical_motion(
     return ClassicalResult(status, solutions, checked, variant, message, variant == "all")
 
 
-def _dedupe_square(found: list[_Found]) -> list[_Found]:
+def _dedupe_square(found: list[_Found], tol: Tolerances) -> list[_Found]:
     """One solution per distinct velocity (a degenerate vertex appears in several bases)."""
     out: list[_Found] = []
     for f in found:
-        if not any(np.max(np.abs(f.q - o.q)) <= 1e-9 * (1.0 + np.max(np.abs(o.q))) for o in out):
+        if not any(_same_twist(f.q, o.q, tol) for o in out):
             out.append(f)
     return out
 
@@ -527,6 +532,6 @@ def classical_status(
     rank_w = numerical_rank(w, tolerances.rank)
     _check_args(n_q, n_c, rank_w, variant, max_contacts, force)
     found, any_kin, _ = _run(w, g, b, variant, tolerances)
-    status = _status(found, any_kin, variant)
+    status = _status(found, any_kin, variant, tolerances)
     q = found[0].q + 0.0 if found else np.full(n_q, np.nan)
     return STATUS_CODES.index(status), q

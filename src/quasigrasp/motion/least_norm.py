@@ -34,13 +34,15 @@ def _f64(a: FloatArray) -> FloatArray:
 
 def nnls(a: FloatArray, b: FloatArray, max_iter: int | None = None) -> tuple[FloatArray, float]:
     """``argmin ||a x - b||  s.t.  x >= 0`` (Lawson & Hanson's NNLS); returns (x, residual norm).
+    At most ``max_iter`` iterations (default ``Tolerances.nnls_iterations_per_variable`` times
+    rows + columns).
 
     >>> x, r = nnls(np.array([[1.0, 0.0], [0.0, 1.0]]), np.array([1.0, -1.0]))
     >>> x.tolist(), round(r, 12)
     ([1.0, 0.0], 1.0)
     """
     a, b = _f64(a), _f64(b)
-    limit = 3 * a.shape[1] + 10 if max_iter is None else max_iter
+    limit = DEFAULT_TOLERANCES.nnls_iterations_per_variable * sum(a.shape) if max_iter is None else max_iter
     x, _ = interpreted(core.nnls)(a, b, limit)
     return x, float(np.linalg.norm(a @ x - b))
 

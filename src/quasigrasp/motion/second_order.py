@@ -53,6 +53,7 @@ from ..hand.chain import PlanarHand
 from ..hand.contacts import HandContact, grasp_from_contacts
 from ..hand.kinematics import GapFunction, gap_functions, integrate_twist, project_pose
 from ..results import Result, SecondOrderStatus, json_meta
+from ..tolerances import SIMULATION_TOLERANCES
 from ..validation import GraspInputError, as_vector
 from .velocity import MotionResult, MotionStatus, predict_motion
 
@@ -141,7 +142,8 @@ def _grasp_model(grasp: Grasp, model: str) -> tuple[FloatArray, list[GapFunction
                 return float(n @ (r @ b + q[:2] - h))
         gaps.append(gap)
     com_body = np.asarray(grasp.gravity.center_of_mass, dtype=float) - ref
-    size = float(max(np.max(np.linalg.norm(body, axis=1)), np.linalg.norm(com_body), 1e-12))
+    size = float(max(np.max(np.linalg.norm(body, axis=1)), np.linalg.norm(com_body),
+                     SIMULATION_TOLERANCES.min_size))
     return pose, gaps, com_body, grasp.gravity.mass, np.asarray(grasp.gravity.acceleration, dtype=float), size
 
 
@@ -149,8 +151,8 @@ def resolve_indeterminate(
     state: ContactState | Grasp,
     motion: MotionResult | None = None,
     *,
-    eps: float = 1e-3,
-    flat_tol: float = 1e-6,
+    eps: float = SIMULATION_TOLERANCES.displacement,
+    flat_tol: float = SIMULATION_TOLERANCES.flat,
     model: str = "object_faces",
 ) -> HigherOrderResult:
     """Settle a first-order indeterminate velocity by the potential energy to second order.
@@ -201,13 +203,14 @@ def resolve_indeterminate(
     directions = basis / metric[:, None]
     k = directions.shape[1]
     gaps = [all_gaps[i] for i in motion.active_contacts]
-    tol = 1e-12 * size
+    tol = SIMULATION_TOLERANCES.second_order_projection * size
+    iterations = SIMULATION_TOLERANCES.second_order_iterations
 
     def potential(q: FloatArray) -> float:
         com = rotation_2d(float(q[2])) @ com_body + q[:2]
         return float(-mass * acc @ com)
 
-    base, ok, _ = project_pose(pose, gaps, hand, theta, size, tol, max_iterations=30)
+    base, ok, _ = project_pose(pose, gaps, hand, theta, size, tol, max_iterations=iterations)
     if not ok:
         return HigherOrderResult("unresolved", directions, np.zeros((k, k)), np.zeros(k), np.zeros((k, 2)),
                                  message="could not project the pose onto the active contacts")
@@ -218,7 +221,7 @@ def resolve_indeterminate(
     def change(x: FloatArray) -> float:
         nonlocal failed
         q = integrate_twist(base, directions @ x, 1.0)
-        q, ok, _ = project_pose(q, gaps, hand, theta, size, tol, max_iterations=30)
+        q, ok, _ = project_pose(q, gaps, hand, theta, size, tol, max_iterations=iterations)
         failed = failed or not ok
         return potential(q) - u0
 

@@ -47,6 +47,7 @@ from ..atomic import check_output_target, write_atomic
 from ..geometry.polygon import as_pose
 from ..grasp import Grasp
 from ..motion import MotionResult, MotionStatus
+from ..tolerances import DISPLAY_TOLERANCES
 from ..validation import GraspInputError
 
 __all__ = [
@@ -67,7 +68,8 @@ FloatArray = NDArray[np.float64]
 IMAGE_SUFFIXES = (".png", ".svg", ".pdf")
 
 #: a twist with ``|w| * L <= TRANSLATION_RTOL * |v|`` is drawn as a pure translation
-TRANSLATION_RTOL = 1e-9
+#: (:attr:`quasigrasp.tolerances.DisplayTolerances.translation`)
+TRANSLATION_RTOL = DISPLAY_TOLERANCES.translation
 
 _FORCE_COLOR = "tab:blue"
 _MOTION_COLOR = "tab:orange"
@@ -382,7 +384,7 @@ def _plot_planar(
 
     everything = np.vstack(cloud)
     lo2, hi2 = everything.min(axis=0), everything.max(axis=0)
-    pad = 0.12 * max(float(np.max(hi2 - lo2)), 1e-9)
+    pad = 0.12 * max(float(np.max(hi2 - lo2)), DISPLAY_TOLERANCES.extent)
     ax.set_xlim(lo2[0] - pad, hi2[0] + pad)
     ax.set_ylim(lo2[1] - pad, hi2[1] + pad)
     ax.set_aspect("equal", adjustable="box")
@@ -472,7 +474,7 @@ def _plot_spatial(grasp: Grasp, motion: MotionResult | None, ax: Any, title: str
 
     everything = np.vstack(cloud)
     lo2, hi2 = everything.min(axis=0), everything.max(axis=0)
-    half = 0.5 * max(float(np.max(hi2 - lo2)), 1e-9) * 1.1
+    half = 0.5 * max(float(np.max(hi2 - lo2)), DISPLAY_TOLERANCES.extent) * 1.1
     mid = 0.5 * (lo2 + hi2)
     ax.set_xlim(mid[0] - half, mid[0] + half)
     ax.set_ylim(mid[1] - half, mid[1] + half)

@@ -38,6 +38,7 @@ from typing import Any
 
 import numpy as np
 
+from ..results import Record
 from .examples import example_path
 from .experiment_draw import GraspDraw, draw_grasps
 
@@ -47,7 +48,7 @@ STATUS_NAMES = ("first_order_stable", "indeterminate", "unstable", "infeasible")
 
 
 @dataclass(frozen=True)
-class ExperimentRow:
+class ExperimentRow(Record):
     """Times (seconds per grasp) for one number of contacts."""
 
     n_c: int
@@ -70,7 +71,11 @@ class ExperimentRow:
 
 
 @dataclass(frozen=True)
-class ExperimentResult:
+class ExperimentResult(Record):
+    """The whole experiment: one row per number of contacts and the totals (a
+    :class:`~quasigrasp.results.Record`: ``quasigrasp bench --json`` writes its ``to_dict``, one key
+    per field, the rows as their own dicts; a time that was not measured reads null)."""
+
     rows: tuple[ExperimentRow, ...]
     total_fast_one_core: float  # seconds for the whole draw, one core
     total_fast_all_cores: float
@@ -81,20 +86,6 @@ class ExperimentResult:
     seed: int
     quick: bool
     notes: tuple[str, ...] = field(default=())
-
-    def to_dict(self) -> dict[str, Any]:
-        return {
-            "rows": [r.__dict__ for r in self.rows],
-            "total_fast_one_core": self.total_fast_one_core,
-            "total_fast_all_cores": self.total_fast_all_cores,
-            "total_grasps": self.total_grasps,
-            "slope_us_per_contact": self.slope_us_per_contact,
-            "loglog_slope": self.loglog_slope,
-            "analyze_seconds": self.analyze_seconds,
-            "seed": self.seed,
-            "quick": self.quick,
-            "notes": list(self.notes),
-        }
 
 
 def _median_time(func: Callable[[int], Any], indices: Sequence[int], repeat: int = 1) -> tuple[float, list[Any]]:

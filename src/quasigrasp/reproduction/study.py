@@ -39,8 +39,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import asdict, dataclass, field
-from typing import Any
+from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import NDArray
@@ -49,8 +48,10 @@ from ..geometry.polygon import ConvexPolygon, random_convex_polygon, rotation_2d
 from ..hand.chain import Finger, Palm, PlanarHand
 from ..hand.contacts import find_contacts
 from ..hand.kinematics import signed_distance
+from ..results import Record
 from ..simulation.scene import Scene, polygon_inertia
 from ..simulation.simulate import simulate
+from ..tolerances import SIMULATION_TOLERANCES
 from ..validation import GraspInputError
 
 __all__ = ["PAPER_INDETERMINATE_FRACTION", "StudyResult", "random_scene", "run_study", "study_summary"]
@@ -64,7 +65,7 @@ _LINKS = (2.2, 2.2)
 _TIP_RADIUS = 0.15
 _BASES = ((-3.0, 2.5, 0.0), (3.0, 2.5, math.pi))
 _ELBOW = (-1.0, 1.0)  # sign of the elbow joint: elbows up for both fingers
-_TOL = 1e-6
+_TOL = SIMULATION_TOLERANCES.contact  # the scenes' contact tolerance
 
 DRAW = (
     "n ~ U{4..8} vertices, random_convex_polygon(radius 1, jitter 0.3), mass 1, uniform density; "
@@ -121,13 +122,13 @@ def _close(finger: Finger, elbow: float, world: ConvexPolygon, height: float, si
     if gap(near) > 0.0:
         return None
     lo, hi = far, near  # gap(lo) > 0 >= gap(hi)
-    for _ in range(80):
+    for _ in range(SIMULATION_TOLERANCES.closing_iterations):
         mid = 0.5 * (lo + hi)
         if gap(mid) > 0.0:
             lo = mid
         else:
             hi = mid
-        if 0.0 <= gap(lo) <= 0.1 * _TOL:
+        if 0.0 <= gap(lo) <= SIMULATION_TOLERANCES.closing * _TOL:
             break
     return np.array([lo, height])
 
@@ -176,14 +177,17 @@ def random_scene(rng: np.random.Generator, n_steps: int = 30, max_draws: int = 5
 
 
 @dataclass(frozen=True)
-class StudyResult:
-    """Counts over all runs of :func:`run_study`.
+class StudyResult(Record):
+    """Counts over all runs of :func:`run_study` (a :class:`~quasigrasp.results.Record`: its
+    ``to_dict``, what ``quasigrasp study --json`` prints, has one key per field).
 
     ``total_steps``: grasps met (steps analysed); ``status_counts`` their motion statuses;
     ``outcome_counts`` how the runs ended; ``indeterminate_steps`` (first-order
     indeterminate, Theorem 5) of which ``resolution_counts`` says how the second-order check
     settled them; ``indeterminate_few_contacts``: indeterminate steps with fewer than n_q = 3
-    contacts (Corollary 5.1); ``runs_with_indeterminate``: runs that met at least one.
+    contacts (Corollary 5.1); ``runs_with_indeterminate``: runs that met at least one;
+    ``fraction_indeterminate``: ``indeterminate_steps / total_steps`` (0 without steps), beside
+    the paper's ``paper_fraction`` (:data:`PAPER_INDETERMINATE_FRACTION`).
     """
 
     n_objects: int
@@ -200,16 +204,12 @@ class StudyResult:
     indeterminate_few_contacts: int
     runs_with_indeterminate: int
     elapsed_seconds: float = field(default=0.0, compare=False)
+    fraction_indeterminate: float = field(init=False)
+    paper_fraction: float = field(init=False, default=PAPER_INDETERMINATE_FRACTION)
 
-    @property
-    def fraction_indeterminate(self) -> float:
-        return self.indeterminate_steps / self.total_steps if self.total_steps else 0.0
-
-    def to_dict(self) -> dict[str, Any]:
-        d = asdict(self)
-        d["fraction_indeterminate"] = self.fraction_indeterminate
-        d["paper_fraction"] = PAPER_INDETERMINATE_FRACTION
-        return d
+    def __post_init__(self) -> None:
+        fraction = self.indeterminate_steps / self.total_steps if self.total_steps else 0.0
+        object.__setattr__(self, "fraction_indeterminate", fraction)
 
 
 def run_study(n_objects: int = 100, n_steps: int = 30, seed: int = 0, max_tilt: float = 0.25) -> StudyResult:

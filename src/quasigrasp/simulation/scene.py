@@ -17,14 +17,16 @@ from numpy.typing import NDArray
 from ..geometry.polygon import ConvexPolygon
 from ..hand.chain import Palm, PlanarHand
 from ..hand.kinematics import integrate_twist
+from ..tolerances import SIMULATION_TOLERANCES
 from ..validation import GraspInputError, as_vector
 
 __all__ = ["DEFAULT_SCENE_TOLERANCE", "Scene", "polygon_inertia"]
 
 FloatArray = NDArray[np.float64]
 
-#: Default contact tolerance of scenes (a length): gaps up to this count as contact.
-DEFAULT_SCENE_TOLERANCE = 1e-6
+#: Default contact tolerance of scenes (a length): gaps up to this count as contact
+#: (:attr:`quasigrasp.tolerances.SimulationTolerances.contact`).
+DEFAULT_SCENE_TOLERANCE = SIMULATION_TOLERANCES.contact
 
 
 def polygon_inertia(polygon: ConvexPolygon, mass: float, about: Any = None) -> float:
@@ -86,7 +88,7 @@ class Scene:
     @property
     def n_steps(self) -> int:
         """Nominal number of steps: duration / step size (rounded up)."""
-        return max(1, math.ceil((self.end_time - self.start_time) / self.step_size - 1e-9))
+        return max(1, math.ceil((self.end_time - self.start_time) / self.step_size - SIMULATION_TOLERANCES.duration))
 
     def joint_angles(self, t: float) -> FloatArray:
         """theta(t), linear between waypoints, held constant outside them."""
@@ -98,13 +100,13 @@ class Scene:
     def joint_velocity(self, t: float) -> FloatArray:
         """theta_dot on the trajectory segment that starts at or before ``t`` (right derivative)."""
         times, angles = self.waypoint_times, self.waypoint_angles
-        k = int(np.searchsorted(times, t + 1e-12, side="right")) - 1
+        k = int(np.searchsorted(times, t + SIMULATION_TOLERANCES.time, side="right")) - 1
         k = min(max(k, 0), len(times) - 2)
         return (angles[k + 1] - angles[k]) / (times[k + 1] - times[k])
 
     def next_waypoint_time(self, t: float) -> float:
         """The first waypoint time strictly after ``t`` (or the end time)."""
-        later = self.waypoint_times[self.waypoint_times > t + 1e-12]
+        later = self.waypoint_times[self.waypoint_times > t + SIMULATION_TOLERANCES.time]
         return float(later[0]) if later.size else self.end_time
 
     def palm_at(self, t: float) -> Palm | None:

@@ -20,7 +20,7 @@ Each step, at time t with the object at pose q and the hand at theta(t):
    is). If anything then penetrates by more than the tolerance, a contact is forming inside
    the step: the step is shortened by bisection until the new contact is within tolerance
    (it is then found at the next step). A projection that does not converge halves the step
-   (at most 6 times).
+   (at most ``SimulationTolerances.max_halvings`` times, 6).
 
 Contacts break (the gap opens) and form (a feature comes within the tolerance) through the
 geometry alone. The step never crosses a trajectory waypoint, so theta_dot is constant on it.
@@ -50,6 +50,7 @@ from ..hand.contacts import HandContact, find_contacts, grasp_from_contacts
 from ..hand.kinematics import GapFunction, gap_functions, integrate_twist, penetration_depth, project_pose
 from ..motion import MotionResult, MotionStatus, predict_motion
 from ..motion.second_order import ContactState, resolve_indeterminate
+from ..tolerances import SIMULATION_TOLERANCES
 from ..validation import GraspInputError
 from .result import SimulationResult, SimulationStep
 from .scene import Scene
@@ -58,10 +59,8 @@ __all__ = ["integrate_twist", "resolve_ambiguous", "simulate"]
 
 FloatArray = NDArray[np.float64]
 
-_MAX_HALVINGS = 6
-_MAX_TURN_PER_STEP = 0.05  # radians
+_SIM = SIMULATION_TOLERANCES  # the policy of the steps, bisections and projections
 _EJECTION_FORCE_RATIO = 10.0  # a failed step under forces this many times the weight: a wedge ejects the object
-_MAX_BISECTIONS = 40
 
 
 def resolve_ambiguous(contacts: Sequence[HandContact]) -> list[HandContact] | None:
@@ -73,7 +72,7 @@ def resolve_ambiguous(contacts: Sequence[HandContact]) -> list[HandContact] | No
             if cone is None or cone.shape[0] == 0:
                 return None
             n = cone[0] + cone[-1]
-            if float(np.linalg.norm(n)) < 1e-12:
+            if float(np.linalg.norm(n)) < _SIM.zero_normal:
                 return None
             c = HandContact(c.contact.resolved(n), c.finger, c.link, c.body)
         out.append(c)
@@ -134,9 +133,10 @@ class _Simulator:
         theta1 = self.scene.joint_angles(t1)
         hand1 = self.scene.hand_at(t1)
         predicted = integrate_twist(q, twist, h)
-        q1, ok, _ = project_pose(predicted, gaps, hand1, theta1, self.size, 1e-3 * self.tol)
+        target = _SIM.projection * self.tol
+        q1, ok, _ = project_pose(predicted, gaps, hand1, theta1, self.size, target)
         if not ok and unilateral:  # over-determined: keep only the loaded contacts closed
-            q1, ok, _ = project_pose(predicted, gaps[: self._n_active], hand1, theta1, self.size, 1e-3 * self.tol,
+            q1, ok, _ = project_pose(predicted, gaps[: self._n_active], hand1, theta1, self.size, target,
                                      unilateral=[*gaps[self._n_active:], *unilateral])
         if not ok:
             return None
@@ -163,7 +163,7 @@ class _Simulator:
         gaps = gap_functions(self.polygon, q, [analysis.contacts[i] for i in order], hand, theta)
         unilateral: list[GapFunction] = []
         s = 1.0
-        for _ in range(_MAX_HALVINGS + 1):
+        for _ in range(_SIM.max_halvings + 1):
             trial = self._trial(t, q, twist, s * dt, gaps, unilateral)
             if trial is None:
                 s *= 0.5
@@ -176,7 +176,7 @@ class _Simulator:
             # a contact forms inside the step: shorten the step to the moment it closes
             lo, hi = 0.0, s
             best: tuple[float, FloatArray, PlanarHand, FloatArray] | None = None
-            for _ in range(_MAX_BISECTIONS):
+            for _ in range(_SIM.max_bisections):
                 mid = 0.5 * (lo + hi)
                 trial = self._trial(t, q, twist, mid * dt, gaps, unilateral)
                 if trial is None or trial[3] > self.tol:
@@ -184,9 +184,9 @@ class _Simulator:
                     continue
                 lo = mid
                 best = (t + mid * dt, trial[0], trial[1], trial[2])
-                if trial[3] > 0.0 or hi - lo < 1e-9:  # touching within the tolerance
+                if trial[3] > 0.0 or hi - lo < _SIM.bisection_width:  # touching within the tolerance
                     break
-            if best is not None and lo > 1e-6 and self._accept(*best):
+            if best is not None and lo > _SIM.shortest_step and self._accept(*best):
                 return best[0], best[1]
             if not unilateral:  # contacts that would penetrate are kept closed instead
                 found = find_contacts(hand1, theta1, self.polygon, q1, self.tol)
@@ -245,7 +245,7 @@ class _Simulator:
             if stop is not None:
                 outcome, message = stop
                 break
-            if t >= scene.end_time - 1e-12 * max(1.0, abs(scene.end_time)):
+            if t >= scene.end_time - _SIM.time * max(1.0, abs(scene.end_time)):
                 outcome, message = "completed", f"end of the trajectory at t = {t:.6g}"
                 break
             assert m is not None and m.object_velocity is not None
@@ -254,7 +254,7 @@ class _Simulator:
             # hundredths of a radian per step, so that the projection stays in its basin
             spin = abs(float(m.object_velocity[2]))
             if spin > 0.0:
-                dt = min(dt, _MAX_TURN_PER_STEP / spin)
+                dt = min(dt, _SIM.max_turn / spin)
             stepped = self.advance(t, q, m.object_velocity, a, hand, theta, dt)
             if stepped is None:
                 outcome, message = "error", f"t = {t:.6g}: the maintained contacts could not be kept closed"
@@ -268,7 +268,7 @@ class _Simulator:
                                    "dynamics take over)")
                 break
             t, q = stepped
-            if scene.end_time - t < 1e-9 * max(1.0, scene.end_time - scene.start_time):
+            if scene.end_time - t < _SIM.duration * max(1.0, scene.end_time - scene.start_time):
                 t = scene.end_time
         return SimulationResult(tuple(steps), outcome, message, indeterminate, resolved, scene=scene,
                                 ambiguous_contacts=self.ambiguous)

@@ -13,6 +13,7 @@ from ...report import fmt, fmt_vec, table
 from ...reproduction.experiment import experiment_summary
 from ...reproduction.paper import figure_five, figure_four, table_one, table_two
 from ...reproduction.study import study_summary
+from ...tolerances import DISPLAY_TOLERANCES
 
 __all__ = ["paper", "paper_report"]
 
@@ -22,7 +23,7 @@ def _table_one_text() -> str:
     body = []
     for r in rows:
         kind = "form" if r.form_closure else "force"
-        ok = r.form_closure == r.printed_form_closure and abs(r.d - r.printed_d) <= 0.005
+        ok = r.form_closure == r.printed_form_closure and abs(r.d - r.printed_d) <= DISPLAY_TOLERANCES.printed_d
         body.append([fmt(r.alpha), f"{r.printed_d:.3f}", f"{r.d:.3f}" if r.d >= 1e-3 else fmt(r.d, 2),
                      "form" if r.printed_form_closure else "force", kind, "ok" if ok else "DIFFERS"])
     text = table(["alpha", "printed d", "d", "printed closure", "closure", ""], body,
@@ -34,8 +35,9 @@ def _table_one_text() -> str:
 def _table_two_text() -> str:
     body = []
     for r in table_two():
-        ok = (r.closure == r.printed_closure and abs(r.objective - r.printed_objective) <= 1e-6
-              and all(abs(x - y) <= 1e-6 for x, y in zip(r.null_intensities, r.printed_null, strict=True)))
+        close = DISPLAY_TOLERANCES.printed
+        ok = (r.closure == r.printed_closure and abs(r.objective - r.printed_objective) <= close
+              and all(abs(x - y) <= close for x, y in zip(r.null_intensities, r.printed_null, strict=True)))
         body.append([fmt(r.a), fmt(r.printed_objective), fmt(r.objective), r.printed_closure.replace("_", " "),
                      r.closure.replace("_", " "), fmt_vec(r.printed_null), fmt_vec(r.null_intensities),
                      "ok" if ok else "DIFFERS"])
