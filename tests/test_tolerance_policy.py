@@ -238,6 +238,6 @@ def test_the_classical_slack_rule_is_the_cores() -> None:
     many, one = _slack_tol(a, q, b, tol), _slack_tol(a, q[0], b, tol)
     assert many.shape == (4, 5) and one.shape == (5,)
     for n in range(4):
-        expected = [rule(a[i], q[n], float(b[i]), tol) for i in range(5)]
+        expected = [rule(np.ascontiguousarray(a.T), i, q[n], float(b[i]), tol) for i in range(5)]
         np.testing.assert_allclose(many[n], expected, rtol=1e-14)
     np.testing.assert_allclose(one, many[0], rtol=1e-14)

@@ -39,7 +39,8 @@ from numpy.typing import ArrayLike, NDArray
 
 from .core import closure as core_closure
 from .core import motion as core_motion
-from .core.jit import interpreted, resolve_engine
+from .core.jit import interpreted, is_active, resolve_engine
+from .core.linalg import max_abs, max_abs_numpy
 from .core.lp import workspace
 from .core.motion import (
     FIRST_ORDER_STABLE,
@@ -97,10 +98,13 @@ def _array(value: ArrayLike, field: str) -> FloatArray:
     if arr.dtype == object or arr.dtype.kind not in "biuf":
         kind = "complex numbers" if arr.dtype.kind == "c" else "not a rectangular array of real numbers"
         raise GraspInputError(field, f"expected real numbers, got {kind}")
-    arr = np.array(arr, dtype=np.float64, order="C")  # a writable C-ordered copy: the compiled kernels' one type
-    if not np.all(np.isfinite(arr)):
+    arr = np.asarray(arr, dtype=np.float64, order="C")  # writable and C-ordered: the compiled kernels' one type
+    if not arr.flags.writeable:
+        arr = arr.copy()
+    big = (max_abs if is_active() else max_abs_numpy)(arr.reshape(-1))  # one pass when compiled
+    if not np.isfinite(big):
         raise GraspInputError(field, "contains non-finite numbers")
-    if arr.size and float(np.abs(arr).max()) > MAX_MAGNITUDE:
+    if big > MAX_MAGNITUDE:
         raise GraspInputError(field, f"contains a number of magnitude above {MAX_MAGNITUDE:g}")
     return arr
 
@@ -131,7 +135,7 @@ def _check(W: ArrayLike, g: ArrayLike | None, b: ArrayLike | None, need_g: bool,
     if need_b and bv.shape != (nb, n_c):
         raise GraspInputError("b", f"expected shape ({nb}, {n_c}), got {bv.shape}")
     nf = 2 if n_q == 3 else 3
-    zero = np.linalg.norm(w[:, :nf], axis=1) == 0.0
+    zero = ~w[:, :nf].any(axis=1)
     if zero.any():
         k, i = np.argwhere(zero)[0]
         raise GraspInputError(f"W[{k}]", f"column {i} has a zero force part (zero normal)")
@@ -168,7 +172,7 @@ class MotionBatch:
         return int(self.status.shape[0])
 
 
-def _cholesky_factors(mass_matrix: ArrayLike | None, nb: int, n_q: int) -> FloatArray:
+def _cholesky_factors(mass_matrix: ArrayLike | None, nb: int, n_q: int, tol: Tolerances) -> FloatArray:
     """The Cholesky factors L (``M = L L^T``) of the grasps' mass matrices (about W's reference
     point), or (B, 0, 0) without them: the tie-break's metric (:func:`quasigrasp.core.motion.motion_record`)."""
     if mass_matrix is None:
@@ -176,7 +180,8 @@ def _cholesky_factors(mass_matrix: ArrayLike | None, nb: int, n_q: int) -> Float
     m = _array(mass_matrix, "mass_matrix")
     if m.shape != (nb, n_q, n_q):
         raise GraspInputError("mass_matrix", f"expected shape ({nb}, {n_q}, {n_q}), got {m.shape}")
-    if not np.allclose(m, np.swapaxes(m, 1, 2), rtol=1e-9, atol=1e-12 * float(np.abs(m).max(initial=0.0))):
+    atol = tol.roundoff * float(np.abs(m).max(initial=0.0))
+    if not np.allclose(m, np.swapaxes(m, 1, 2), rtol=tol.symmetry, atol=atol):
         raise GraspInputError("mass_matrix", "every mass matrix must be symmetric positive definite")
     try:
         return np.ascontiguousarray(np.linalg.cholesky(m))
@@ -207,7 +212,7 @@ def predict_motion_batch(
     nb, n_q, n_c = w.shape
     ls = _length_scales(length_scale, nb)
     length = np.zeros(nb) if ls is None else ls
-    chol = _cholesky_factors(mass_matrix, nb, n_q)
+    chol = _cholesky_factors(mass_matrix, nb, n_q, tolerances)
     status = np.full(nb, NUMERICAL_TROUBLE, dtype=np.int8)
     q_dot = np.full((nb, n_q), np.nan)
     q_lp = np.full((nb, n_q), np.nan)

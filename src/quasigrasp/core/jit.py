@@ -84,9 +84,10 @@ class CoreFunction:
     :func:`interpreted` for the plain-Python version with HiGHS.
     """
 
-    def __init__(self, func: Callable[..., Any], parallel: bool) -> None:
+    def __init__(self, func: Callable[..., Any], parallel: bool, inline: bool = False) -> None:
         self.py_func = func
         self.parallel = parallel
+        self.inline = inline
         self.dispatcher: Any = None
         self.library: Callable[..., Any] | None = None  # run instead when interpreted (see jit)
         self.lp_call = False
@@ -113,16 +114,23 @@ _ACTIVE = False
 
 
 def jit(func: Callable[..., Any] | None = None, *, parallel: bool = False,
-        library: Callable[..., Any] | None = None, lp_call: bool = False) -> Any:
+        library: Callable[..., Any] | None = None, lp_call: bool = False, inline: bool = False) -> Any:
     """Register ``func`` as a core function (see the module docstring). ``library``: what the
     interpreted core calls instead (a library doing the same, e.g. LAPACK); ``lp_call``: this is
     the core's one LP call, which :func:`interpreted` binds to its ``lp_solver`` (default
-    ``library``, HiGHS)."""
+    ``library``, HiGHS); ``inline``: compiled into each caller (numba's ``inline="always"``).
+
+    Why inline: a compiled call costs an atomic reference count up and down for each array
+    it is passed (numba's calling convention), and these counts were a third of the batch
+    kernel's time (``perf`` on ``benchmarks/per_call.py``'s batch: ``NRT_incref`` and
+    ``NRT_decref`` the two hottest symbols). Inlined, the arrays are the caller's variables.
+    Used for the small functions of the per-grasp path and for the simplex inside its one
+    LP call; it changes no result."""
 
     def wrap(f: Callable[..., Any]) -> CoreFunction:
         if _ACTIVE:
             raise RuntimeError(f"{f.__module__} must be listed in quasigrasp.core.jit.CORE_MODULES")
-        cf = CoreFunction(f, parallel)
+        cf = CoreFunction(f, parallel, inline)
         cf.library = library
         cf.lp_call = lp_call
         _REGISTRY.append(cf)
@@ -203,7 +211,8 @@ def activate() -> None:
             if directory is not None:
                 numba.config.CACHE_DIR = str(directory)
             for cf in _REGISTRY:
-                cf.dispatcher = numba.njit(cache=True, parallel=cf.parallel, **NJIT_OPTIONS)(cf.py_func)
+                cf.dispatcher = numba.njit(cache=True, parallel=cf.parallel, inline="always" if cf.inline else "never",
+                                           **NJIT_OPTIONS)(cf.py_func)
         finally:
             numba.config.CACHE_DIR = previous
         # bind every call between core functions (and prange) to numba's objects

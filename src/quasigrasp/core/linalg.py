@@ -27,8 +27,8 @@ from numpy.typing import NDArray
 
 from .jit import interpreted, jit
 
-__all__ = ["interpreted", "least_distance", "least_norm_on_face", "lstsq_min_norm", "nnls", "null_space_basis",
-           "numerical_rank", "row_norms", "svd_rows", "transposed"]
+__all__ = ["full_rank_proved", "interpreted", "least_distance", "least_norm_on_face", "lstsq_min_norm", "max_abs",
+           "nnls", "null_space_basis", "numerical_rank", "row_norms", "svd_rows", "transposed"]
 
 FloatArray = NDArray[np.float64]
 _EPS = float(np.finfo(np.float64).eps)
@@ -161,7 +161,33 @@ def row_norms(x: FloatArray) -> FloatArray:
     return out
 
 
-@jit
+def max_abs_numpy(a: FloatArray) -> float:
+    """:func:`max_abs` by numpy (what the interpreted core calls)."""
+    if not np.all(np.isfinite(a)):
+        return float("nan")
+    return float(np.abs(a).max()) if a.size else 0.0
+
+
+@jit(library=max_abs_numpy)
+def max_abs(a: FloatArray) -> float:
+    """The largest ``|a_i|`` of a flat array (0 when empty), NaN when an entry is not finite:
+    the batch kernels' input check in one pass (numpy's ``isfinite``, ``abs`` and ``max`` take
+    three, and a tenth of a batch's time).
+
+    >>> interpreted(max_abs)(np.array([1.0, -3.0])), bool(np.isnan(max_abs_numpy(np.array([np.inf]))))
+    (3.0, True)
+    """
+    big = 0.0
+    for i in range(a.size):
+        v = abs(a[i])
+        if not v <= 1.7976931348623157e308:  # inf or NaN
+            return np.nan
+        if v > big:
+            big = v
+    return big
+
+
+@jit(inline=True)
 def transposed(a: FloatArray) -> FloatArray:
     """A C-contiguous copy of ``a^T``."""
     m, n = a.shape
@@ -172,13 +198,75 @@ def transposed(a: FloatArray) -> FloatArray:
     return out
 
 
+def full_rank_proved_by_svd(a: FloatArray, rtol: float) -> bool:
+    """:func:`full_rank_proved` interpreted: never proved, so LAPACK's SVD decides (a Python
+    elimination would cost more than the SVD it saves)."""
+    return False
+
+
+@jit(library=full_rank_proved_by_svd, inline=True)
+def full_rank_proved(a: FloatArray, rtol: float) -> bool:
+    """Is the square matrix ``a`` proved to have full numerical rank (every singular value above
+    ``rtol * sigma_max``) without an SVD? ``cond_F = ||a||_F ||a^-1||_F`` bounds the condition
+    number from both sides, ``cond_2 <= cond_F <= n cond_2``, so ``cond_F < 1 / (2 rtol)``
+    proves ``sigma_min > rtol * sigma_max`` with a factor 2 to spare for the roundoff of the
+    inverse (relative ``n cond eps``, below 1e-6 there). False means only "not proved": the
+    SVD then decides, so the rank never depends on this shortcut. ``a^-1`` by Gauss-Jordan
+    elimination with partial pivoting: a tenth of the Jacobi SVD's cost on a 3 x 3 matrix.
+
+    >>> proved = interpreted(full_rank_proved)
+    >>> bool(proved(np.eye(3), 1e-9)), bool(proved(np.diag([1.0, 1.0, 1e-10]), 1e-9))
+    (True, False)
+    """
+    n = a.shape[0]
+    work = np.empty((n, 2 * n))
+    norm_a = 0.0
+    for i in range(n):
+        for k in range(n):
+            work[i, k] = a[i, k]
+            work[i, n + k] = 0.0
+            norm_a += a[i, k] * a[i, k]
+        work[i, n + i] = 1.0
+    for col in range(n):
+        piv = col
+        best = abs(work[col, col])
+        for i in range(col + 1, n):
+            if abs(work[i, col]) > best:
+                best = abs(work[i, col])
+                piv = i
+        if best == 0.0:
+            return False
+        if piv != col:
+            for k in range(2 * n):
+                t = work[col, k]
+                work[col, k] = work[piv, k]
+                work[piv, k] = t
+        inv = 1.0 / work[col, col]
+        for k in range(2 * n):
+            work[col, k] *= inv
+        for i in range(n):
+            if i != col:
+                f = work[i, col]
+                if f != 0.0:
+                    for k in range(2 * n):
+                        work[i, k] -= f * work[col, k]
+    norm_inv = 0.0
+    for i in range(n):
+        for k in range(n):
+            norm_inv += work[i, n + k] * work[i, n + k]
+    return np.sqrt(norm_a * norm_inv) * 2.0 * rtol < 1.0
+
+
 @jit
 def numerical_rank(a: FloatArray, rtol: float) -> int:
     """Rank: singular values above ``rtol * sigma_max`` (0 for an empty or zero matrix), by
-    :func:`svd_rows` on the shorter side of ``a``."""
+    :func:`svd_rows` on the shorter side of ``a`` (a square matrix first by
+    :func:`full_rank_proved`)."""
     m, n = a.shape
     if m == 0 or n == 0:
         return 0
+    if m == n and full_rank_proved(a, rtol):
+        return n
     k = min(m, n)
     s = svd_rows(a if m <= n else transposed(a), np.empty((k, k)))
     top = s.max()

@@ -24,13 +24,23 @@ from typing import Any
 
 import numpy as np
 
-from ..lp._simplex import INFEASIBLE, ITERATION_LIMIT, OPTIMAL, SINGULAR, UNBOUNDED, _core
+from ..lp._simplex import (
+    INFEASIBLE,
+    ITERATION_LIMIT,
+    OPTIMAL,
+    SINGULAR,
+    UNBOUNDED,
+    _core,
+    simplex_floats,
+    simplex_workspace,
+)
 from ..tolerances import DEFAULT_TOLERANCES
 from .jit import interpreted, jit
 
 __all__ = [
     "INFEASIBLE",
     "ITERATION_LIMIT",
+    "N_SPARE",
     "OPTIMAL",
     "SINGULAR",
     "UNBOUNDED",
@@ -46,6 +56,7 @@ __all__ = [
     "lp_solve",
     "lp_solve_highs",
     "lp_solve_new",
+    "spare",
     "workspace",
 ]
 
@@ -56,22 +67,28 @@ ITER_BASE = DEFAULT_TOLERANCES.iteration_base
 ITER_PER_VARIABLE = DEFAULT_TOLERANCES.iterations_per_variable
 
 
-#: entries of :func:`workspace` after the simplex's own 13: buffers for one LP's data and
-#: solution (c, rl, ru, cl, cu, x, y, z), which a caller may fill instead of allocating them
-WS_C, WS_RL, WS_RU, WS_CL, WS_CU, WS_X, WS_Y, WS_Z = range(13, 21)
+#: the spare buffers of a :func:`workspace` (:func:`spare`): room for one LP's data and solution
+#: (c, rl, ru, cl, cu, x, y, z), which a caller may fill instead of allocating them
+WS_C, WS_RL, WS_RU, WS_CL, WS_CU, WS_X, WS_Y, WS_Z = range(8)
+N_SPARE = 8
 
 
 @jit
 def workspace(m_max: int, n_max: int) -> tuple[Any, ...]:
-    """Workspace of :func:`lp_solve` for LPs of up to ``m_max`` rows and ``n_max`` columns; its
-    entries ``WS_C`` .. ``WS_Z`` are spare buffers for one LP (longer than the LP: the simplex
-    reads only its first n or m entries)."""
-    nt = m_max + n_max
-    return (np.empty(m_max, dtype=np.int64), np.empty(nt, dtype=np.int64), np.empty(nt), np.empty(nt),
-            np.empty(nt), np.empty(nt), np.empty((m_max, m_max)), np.empty((m_max, 2 * m_max)),
-            np.empty(m_max), np.empty(m_max), np.empty(m_max), np.empty(m_max), np.empty((n_max, m_max)),
-            np.empty(n_max), np.empty(m_max), np.empty(m_max), np.empty(n_max), np.empty(n_max), np.empty(n_max),
-            np.empty(m_max), np.empty(n_max))
+    """Workspace of :func:`lp_solve` for LPs of up to ``m_max`` rows and ``n_max`` columns: the
+    simplex's two arrays (:func:`quasigrasp.lp._simplex.simplex_workspace`), the float one
+    followed by ``N_SPARE`` spare buffers of ``m_max + n_max`` entries (:func:`spare`)."""
+    return simplex_workspace(m_max, n_max, N_SPARE * (m_max + n_max))
+
+
+@jit(inline=True)
+def spare(ws: tuple[Any, ...], k: int) -> np.ndarray:
+    """Spare buffer ``k`` (``WS_C`` .. ``WS_Z``) of a :func:`workspace`, ``m_max + n_max`` long
+    (longer than the LP: the simplex reads only its first n or m entries)."""
+    iw, fw = ws
+    nt = iw[0] + iw[1]
+    o = simplex_floats(iw[0], iw[1]) + k * nt
+    return fw[o: o + nt]
 
 
 def lp_solve_highs(c: np.ndarray, A: np.ndarray, rl: np.ndarray, ru: np.ndarray, cl: np.ndarray, cu: np.ndarray,
@@ -98,12 +115,10 @@ def lp_solve(c: np.ndarray, A: np.ndarray, rl: np.ndarray, ru: np.ndarray, cl: n
     """Solve one LP into ``x``, ``y``, ``z``; its status code (see the module docstring). The
     vectors may be longer than the LP (``A``'s shape is the LP's)."""
     m, n = A.shape
-    if m > ws[0].shape[0] or n + m > ws[1].shape[0] or n > ws[12].shape[0]:
-        ws = workspace(m, n)
-    # the workspace is passed whole (the simplex reads only its first m, n entries): each array
-    # view made here would cost an atomic reference count, a third of a small LP's time
-    st, _ = _core(c, A, rl, ru, cl, cu, x, y, z, ws[0], ws[1], ws[2], ws[3], ws[4], ws[5], ws[6], ws[7], ws[8],
-                  ws[9], ws[10], ws[11], ws[12], ITER_BASE + ITER_PER_VARIABLE * (m + n), BLAND_AFTER)
+    iw, fw = ws
+    if m > iw[0] or n > iw[1]:
+        iw, fw = workspace(m, n)
+    st, _ = _core(c, A, rl, ru, cl, cu, x, y, z, iw, fw, ITER_BASE + ITER_PER_VARIABLE * (m + n), BLAND_AFTER)
     return st
 
 

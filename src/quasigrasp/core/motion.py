@@ -49,7 +49,22 @@ from ..tolerances import (
 )
 from .jit import interpreted, jit, prange
 from .linalg import least_norm_on_face, null_space_basis, numerical_rank
-from .lp import INFEASIBLE, OPTIMAL, UNBOUNDED, WS_C, WS_CL, WS_CU, WS_RL, WS_RU, WS_X, WS_Y, WS_Z, lp_solve, workspace
+from .lp import (
+    INFEASIBLE,
+    OPTIMAL,
+    UNBOUNDED,
+    WS_C,
+    WS_CL,
+    WS_CU,
+    WS_RL,
+    WS_RU,
+    WS_X,
+    WS_Y,
+    WS_Z,
+    lp_solve,
+    spare,
+    workspace,
+)
 from .scaling import scale_problem, twist_to_physical
 
 __all__ = [
@@ -59,8 +74,11 @@ __all__ = [
     "NUMERICAL_TROUBLE",
     "STATUS_NAMES",
     "UNSTABLE",
+    "cannot_crush",
     "classify_contacts",
+    "crushes",
     "crushing_lp",
+    "crushing_lp_into",
     "descent_lp",
     "force_formulation",
     "force_formulation_into",
@@ -109,7 +127,7 @@ def velocity_formulation(w: FloatArray, g: FloatArray, b: FloatArray) -> tuple[F
             np.full(n_q, np.inf))
 
 
-@jit
+@jit(inline=True)
 def force_formulation_into(w: FloatArray, g: FloatArray, b: FloatArray, c: FloatArray, rl: FloatArray,
                            ru: FloatArray, cl: FloatArray, cu: FloatArray) -> None:
     """(15), (5), (6): ``min -b^T c  s.t.  W c = -g,  c >= 0`` (matrix ``W``), its vectors into
@@ -133,13 +151,29 @@ def force_formulation(w: FloatArray, g: FloatArray, b: FloatArray) -> tuple[Floa
     return c, np.ascontiguousarray(w), rl, ru, cl, cu
 
 
+@jit(inline=True)
+def crushing_lp_into(w: FloatArray, b: FloatArray, c: FloatArray, rl: FloatArray, ru: FloatArray, cl: FloatArray,
+                     cu: FloatArray) -> None:
+    """Farkas LP of (3'): ``min -b^T c  s.t.  W c = 0,  0 <= c <= 1`` (matrix ``W``), its vectors
+    into ``c, rl, ru, cl, cu``; (3') is infeasible iff its optimum is negative (``c`` then
+    crushes the object: ``W c = 0``, ``b^T c > 0``)."""
+    n_q, n_c = w.shape
+    for i in range(n_c):
+        c[i] = -b[i]
+        cl[i] = 0.0
+        cu[i] = 1.0
+    for k in range(n_q):
+        rl[k] = 0.0
+        ru[k] = 0.0
+
+
 @jit
 def crushing_lp(w: FloatArray, b: FloatArray) -> tuple[FloatArray, ...]:
-    """Farkas LP of (3'): ``min -b^T c  s.t.  W c = 0,  0 <= c <= 1``; (3') is infeasible iff
-    its optimum is negative (``c`` then crushes the object: ``W c = 0``, ``b^T c > 0``)."""
+    """:func:`crushing_lp_into` as new arrays ``(c, A, rl, ru, cl, cu)``."""
     n_q, n_c = w.shape
-    zero = np.zeros(n_q)
-    return (-b, np.ascontiguousarray(w), zero, zero.copy(), np.zeros(n_c), np.ones(n_c))
+    c, rl, ru, cl, cu = np.empty(n_c), np.empty(n_q), np.empty(n_q), np.empty(n_c), np.empty(n_c)
+    crushing_lp_into(w, b, c, rl, ru, cl, cu)
+    return c, np.ascontiguousarray(w), rl, ru, cl, cu
 
 
 @jit
@@ -150,7 +184,7 @@ def descent_lp(w: FloatArray, g: FloatArray) -> tuple[FloatArray, ...]:
     return (-g, np.ascontiguousarray(w.T), np.zeros(n_c), np.full(n_c, np.inf), -np.ones(n_q), np.ones(n_q))
 
 
-@jit
+@jit(inline=True)
 def in_equilibrium(w: FloatArray, g: FloatArray, c: FloatArray, tol_feas: float) -> bool:
     """Does ``c`` (clipped at 0) balance g, ``|(W c + g)_k| <= tol_feas`` on every row (the rule
     the dense simplex applies to its rows, applied to any engine's answer)?"""
@@ -164,16 +198,18 @@ def in_equilibrium(w: FloatArray, g: FloatArray, c: FloatArray, tol_feas: float)
     return True
 
 
-@jit
-def slack_tolerance(a_row: FloatArray, x: FloatArray, b_i: float, tol: float) -> float:
-    """The slack at which contact i counts as tight: ``tol * (1 + |W_i|^T |x| + |b_i|)``."""
+@jit(inline=True)
+def slack_tolerance(w: FloatArray, i: int, x: FloatArray, b_i: float, tol: float) -> float:
+    """The slack at which contact i (column i of ``w``) counts as tight at x:
+    ``tol * (1 + |W_i|^T |x| + |b_i|)``. (The column by index, not as a view: a view costs an
+    atomic reference count per contact.)"""
     s = 0.0
     for k in range(x.size):
-        s += abs(a_row[k]) * abs(x[k])
+        s += abs(w[k, i]) * abs(x[k])
     return tol * (1.0 + s + abs(b_i))
 
 
-@jit
+@jit(inline=True)
 def tight_contacts(w: FloatArray, x: FloatArray, b: FloatArray, tol_feas: float, tight: BoolArray) -> int:
     """Into ``tight``: contacts whose constraint (3') ``W_i^T x >= b_i`` is tight at x; their count."""
     n_q, n_c = w.shape
@@ -182,24 +218,40 @@ def tight_contacts(w: FloatArray, x: FloatArray, b: FloatArray, tol_feas: float,
         s = 0.0
         for k in range(n_q):
             s += w[k, i] * x[k]
-        tight[i] = s - b[i] <= slack_tolerance(w[:, i], x, b[i], tol_feas)
+        tight[i] = s - b[i] <= slack_tolerance(w, i, x, b[i], tol_feas)
         if tight[i]:
             n_t += 1
     return n_t
 
 
-@jit
+@jit(inline=True)
 def classify_contacts(w: FloatArray, x: FloatArray, c: FloatArray, b: FloatArray, tol_feas: float,
-                      tol_pos: float, tight: BoolArray, positive: BoolArray) -> None:
+                      tol_pos: float, tight: BoolArray, positive: BoolArray, kept: BoolArray) -> int:
     """Tight (slack within :func:`slack_tolerance` at x) and positive (``c_i > tol_pos``) contacts;
-    a positive contact counts as tight (complementary slackness)."""
-    tight_contacts(w, x, b, tol_feas, tight)
+    a positive contact counts as tight (complementary slackness). ``kept``: the contacts tight
+    at x by their slack alone (:func:`tight_contacts`). Returns the number of positive ones."""
+    tight_contacts(w, x, b, tol_feas, kept)
+    n_p = 0
     for i in range(w.shape[1]):
         positive[i] = c[i] > tol_pos
-        tight[i] = tight[i] or positive[i]
+        tight[i] = kept[i] or positive[i]
+        if positive[i]:
+            n_p += 1
+    return n_p
 
 
-@jit
+@jit(inline=True)
+def cannot_crush(b: FloatArray, tol_pos: float) -> bool:
+    """Is the crushing LP's answer known without solving it? Over ``0 <= c <= 1``,
+    ``b^T c <= sum_i max(b_i, 0)``: when that is at most ``tol_pos`` no c crushes (a hand at
+    rest, ``b = 0``, never does)."""
+    s = 0.0
+    for i in range(b.size):
+        s += max(b[i], 0.0)
+    return s <= tol_pos
+
+
+@jit(inline=True)
 def rows_of(w: FloatArray, mask: BoolArray) -> FloatArray:
     """``W[:, mask]^T``: the contacts' wrenches in ``mask`` as rows."""
     n_q, n_c = w.shape
@@ -217,7 +269,7 @@ def rows_of(w: FloatArray, mask: BoolArray) -> FloatArray:
     return out
 
 
-@jit
+@jit(inline=True)
 def entries_of(v: FloatArray, mask: BoolArray) -> FloatArray:
     """``v[mask]``."""
     k = 0
@@ -317,17 +369,25 @@ def largest_dual_support(w: FloatArray, g: FloatArray, b: FloatArray, value: flo
 def certificate_lp(c: FloatArray, a: FloatArray, rl: FloatArray, ru: FloatArray, cl: FloatArray, cu: FloatArray,
                    tiny: float, ws: tuple[Any, ...], out: FloatArray) -> tuple[int, bool]:
     """Solve a certificate LP into ``out``; ``(status, found)``, found when it is optimal with
-    ``-objective > tiny``."""
-    m, n = a.shape
-    y = np.empty(m)
-    z = np.empty(n)
-    st = lp_solve(c, a, rl, ru, cl, cu, out, y, z, ws)
+    ``-objective > tiny``. Its duals go to the workspace's spare ``WS_Y`` and ``WS_Z`` (the LP's
+    own vectors must not be there)."""
+    n = a.shape[1]
+    st = lp_solve(c, a, rl, ru, cl, cu, out, spare(ws, WS_Y), spare(ws, WS_Z), ws)
     if st != OPTIMAL:
         return st, False
     obj = 0.0
     for j in range(n):
         obj += c[j] * out[j]
     return OPTIMAL, -obj > tiny
+
+
+@jit(inline=True)
+def crushes(w: FloatArray, b: FloatArray, tiny: float, ws: tuple[Any, ...], out: FloatArray) -> tuple[int, bool]:
+    """:func:`certificate_lp` of the crushing LP (:func:`crushing_lp_into`, in the workspace's
+    spare buffers): ``(status, some c crushes the object by more than tiny)``, that c into ``out``."""
+    cc, crl, cru, ccl, ccu = spare(ws, WS_C), spare(ws, WS_RL), spare(ws, WS_RU), spare(ws, WS_CL), spare(ws, WS_CU)
+    crushing_lp_into(w, b, cc, crl, cru, ccl, ccu)
+    return certificate_lp(cc, w, crl, cru, ccl, ccu, tiny, ws, out)
 
 
 @jit
@@ -355,23 +415,23 @@ def motion_one(w: FloatArray, g: FloatArray, b: FloatArray, r_factor: FloatArray
         maint[i] = False
         active[i] = False
     # the force formulation in the workspace's spare buffers (no allocation per grasp)
-    fc, frl, fru, fcl, fcu = ws[WS_C], ws[WS_RL], ws[WS_RU], ws[WS_CL], ws[WS_CU]
-    c_lp, y_rows, z_cols = ws[WS_X], ws[WS_Y], ws[WS_Z]
+    fc, frl, fru, fcl, fcu = spare(ws, WS_C), spare(ws, WS_RL), spare(ws, WS_RU), spare(ws, WS_CL), spare(ws, WS_CU)
+    c_lp, y_rows, z_cols = spare(ws, WS_X), spare(ws, WS_Y), spare(ws, WS_Z)
     force_formulation_into(w, g, b, fc, frl, fru, fcl, fcu)
     st = lp_solve(fc, w, frl, fru, fcl, fcu, c_lp, y_rows, z_cols, ws)
     if st == OPTIMAL and not in_equilibrium(w, g, c_lp, tol_feas):
         st = INFEASIBLE  # one rule for every engine: HiGHS accepts rows to its own 1e-7
     if st == UNBOUNDED:
         if extras:
-            cc, ca, crl, cru, ccl, ccu = crushing_lp(w, b)
-            info[INFO_CERTIFICATE] = certificate_lp(cc, ca, crl, cru, ccl, ccu, tols[ROUNDOFF], ws, cert[n_q:])[1]
+            info[INFO_CERTIFICATE] = crushes(w, b, tols[ROUNDOFF], ws, cert[n_q:])[1]
         return INFEASIBLE_MOTION
     if st == INFEASIBLE:
-        cc, ca, crl, cru, ccl, ccu = crushing_lp(w, b)
-        st2, crushes = certificate_lp(cc, ca, crl, cru, ccl, ccu, tol_pos, ws, cert[n_q:])
-        if st2 != OPTIMAL:
-            return NUMERICAL_TROUBLE
-        if crushes:
+        crushing = False
+        if not cannot_crush(b, tol_pos):
+            st2, crushing = crushes(w, b, tol_pos, ws, cert[n_q:])
+            if st2 != OPTIMAL:
+                return NUMERICAL_TROUBLE
+        if crushing:
             info[INFO_CERTIFICATE] = True
             return INFEASIBLE_MOTION
         if extras:
@@ -388,10 +448,10 @@ def motion_one(w: FloatArray, g: FloatArray, b: FloatArray, r_factor: FloatArray
         c_out[i] = max(c_lp[i], 0.0)
     tight = np.empty(n_c, dtype=np.bool_)
     positive = np.empty(n_c, dtype=np.bool_)
-    classify_contacts(w, x, c_out, b, tol_feas, tol_pos, tight, positive)
+    n_p = classify_contacts(w, x, c_out, b, tol_feas, tol_pos, tight, positive, maint)  # maint: kept at x
     a_p = rows_of(w, positive)
     unique = False
-    if numerical_rank(a_p, tol_rank) == n_q:
+    if n_p >= n_q and numerical_rank(a_p, tol_rank) == n_q:
         unique = True  # W_P^T d = 0 forces d = 0
     elif numerical_rank(rows_of(w, tight), tol_rank) == n_q:
         zmask = np.empty(n_c, dtype=np.bool_)
@@ -414,8 +474,8 @@ def motion_one(w: FloatArray, g: FloatArray, b: FloatArray, r_factor: FloatArray
             if found:
                 for k in range(n_q):
                     x_out[k] = xr[k]
+                tight_contacts(w, x_out, b, tol_feas, maint)  # the contacts kept at the representative
         info[INFO_FACE_FOUND] = found
-    tight_contacts(w, x_out, b, tol_feas, maint)
     if extras:
         for i in range(n_c):
             active[i] = positive[i]
@@ -504,7 +564,7 @@ def packed_size(n_q: int, n_c: int) -> int:
     return 4 * n_q + n_q * n_q + 2 * n_c + 3
 
 
-@jit
+@jit(inline=True)
 def residual_of(g: FloatArray, q_dot: FloatArray, b: FloatArray, c: FloatArray) -> tuple[float, float, float]:
     """``(-g^T q_dot, b^T c, residual)``: the powers of the duality theorem and
     ``|(-g^T q_dot) - b^T c| / (1 + |g|^T |q_dot| + |b|^T |c|)`` (physical units)."""
@@ -591,7 +651,7 @@ def motion_single(w: FloatArray, g: FloatArray, b: FloatArray, r_factor: FloatAr
                            g_phys, b_phys, workspace(n_q + 1 + n_c, 2 * n_c + 1 + n_q), fout, bout, info)
 
 
-@jit
+@jit(inline=True)
 def record_scratch(n_q: int, n_c: int) -> tuple[Any, ...]:
     """Scratch arrays of :func:`motion_record`, allocated once per batch chunk."""
     return (np.empty((n_q, n_c)), np.empty(n_q), np.empty(n_c), np.empty(n_q), np.empty((n_q, n_q)),
@@ -599,7 +659,7 @@ def record_scratch(n_q: int, n_c: int) -> tuple[Any, ...]:
             np.empty(INFO_SIZE, dtype=np.int64), np.empty(n_q + n_c))
 
 
-@jit
+@jit(inline=True)
 def motion_record(w: FloatArray, g: FloatArray, b: FloatArray, length: float, chol: FloatArray, tols: FloatArray,
                   ws: tuple[Any, ...], scratch: tuple[Any, ...], q_dot: FloatArray, q_lp: FloatArray,
                   forces: FloatArray, maintained: BoolArray) -> tuple[int, float]:

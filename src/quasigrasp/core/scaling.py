@@ -39,7 +39,7 @@ __all__ = ["drop_roundoff_into", "interpreted", "normalize_contacts", "scale_bat
 FloatArray = NDArray[np.float64]
 
 
-@jit
+@jit(inline=True)
 def scale_problem(w: FloatArray, g: FloatArray, b: FloatArray, length: float, no_length: float, wn: FloatArray,
                   gn: FloatArray, bn: FloatArray, row_scale: FloatArray) -> tuple[float, float, float]:
     """Into ``wn, gn, bn, row_scale``: ``D W``, ``D g / F``, ``b / V`` and the diagonal of D;
@@ -140,7 +140,7 @@ def normalize_contacts(w: FloatArray, g: FloatArray, b: FloatArray, points: Floa
     return result
 
 
-@jit
+@jit(inline=True)
 def drop_roundoff_into(v: FloatArray, rtol: float) -> None:
     """Set the entries of ``v`` below ``rtol`` times its largest (at least 1) to exactly 0, and
     -0.0 to 0.0: the roundoff of mapping a normalised twist back."""
@@ -151,7 +151,7 @@ def drop_roundoff_into(v: FloatArray, rtol: float) -> None:
         v[k] = 0.0 if abs(v[k]) < rtol * big else v[k] + 0.0
 
 
-@jit
+@jit(inline=True)
 def twist_to_physical(twist_map: FloatArray, scale: float, x: FloatArray, rtol: float, out: FloatArray) -> None:
     """Into ``out``: ``scale * (S^T D x)`` with its roundoff dropped (:func:`drop_roundoff_into`)."""
     n = x.size

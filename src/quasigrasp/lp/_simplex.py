@@ -44,6 +44,9 @@ __all__ = [
     "SINGULAR",
     "STATUS_NAMES",
     "UNBOUNDED",
+    "basis_of",
+    "simplex_floats",
+    "simplex_workspace",
     "solve_batch",
     "solve_one",
 ]
@@ -78,26 +81,73 @@ _FREE = 2
 _BASIC = 3
 
 
+#: entries of a workspace's integer array before the basis: its m_max and n_max
+_HEADER = 2
+
+
 @jit
-def _refactor(A: np.ndarray, head: np.ndarray, binv: np.ndarray, work: np.ndarray) -> bool:
+def simplex_workspace(m_max: int, n_max: int, extra: int = 0) -> tuple[np.ndarray, np.ndarray]:
+    """The simplex's working arrays for LPs of up to ``m_max`` rows and ``n_max`` columns, as
+    two arrays (integers, floats), plus ``extra`` floats at the end of the float array for the
+    caller. Two arrays, not thirteen: every array a compiled call is passed costs an atomic
+    reference count up and down, at each level of calls (see :func:`quasigrasp.core.jit.jit`)."""
+    nt = m_max + n_max
+    iw = np.empty(_HEADER + m_max + nt, dtype=np.int64)
+    iw[0] = m_max
+    iw[1] = n_max
+    return iw, np.empty(simplex_floats(m_max, n_max) + extra)
+
+
+@jit(inline=True)
+def simplex_floats(m_max: int, n_max: int) -> int:
+    """The length of the simplex's part of a workspace's float array."""
+    return 4 * (m_max + n_max) + 3 * m_max * m_max + 4 * m_max + n_max * m_max
+
+
+@jit(inline=True)
+def _offsets(iw: np.ndarray) -> tuple[int, int, int, int, int, int, int, int, int, int, int, int, int]:
+    """Where the working arrays start in a workspace ``(iw, fw)``: ``head`` and ``state`` in
+    ``iw``; ``lo, up, val, cost`` (``m + n`` each), ``binv`` (m x m, row-major), ``work``
+    (m x 2m), ``cb, y, alpha, rhs`` (m each) and ``at`` (n x m) in ``fw`` (m, n: the LP's size;
+    each array has room for ``m_max``, ``n_max``). The simplex indexes these two arrays, not
+    views of them: each view would cost an atomic reference count."""
+    m_max = iw[0]
+    n_max = iw[1]
+    nt_max = m_max + n_max
+    o_binv = 4 * nt_max
+    o_work = o_binv + m_max * m_max
+    o_cb = o_work + 2 * m_max * m_max
+    return (_HEADER, _HEADER + m_max, 0, nt_max, 2 * nt_max, 3 * nt_max, o_binv, o_work, o_cb, o_cb + m_max,
+            o_cb + 2 * m_max, o_cb + 3 * m_max, o_cb + 4 * m_max)
+
+
+@jit
+def basis_of(iw: np.ndarray, m: int) -> np.ndarray:
+    """The final basis of the last LP solved in the workspace (a copy)."""
+    return iw[_HEADER: _HEADER + m].copy()
+
+
+@jit(inline=True)
+def _refactor(A: np.ndarray, iw: np.ndarray, fw: np.ndarray) -> bool:
     """Invert the basis matrix (columns ``head`` of ``[A -I]``) into ``binv``; False if singular."""
+    o_head, _o_state, _o_lo, _o_up, _o_val, _o_cost, o_binv, o_work, _o_cb, _o_y, _o_alpha, _o_rhs, _o_at = _offsets(iw)
     m, n = A.shape
     for i in range(m):
         for k in range(2 * m):
-            work[i, k] = 0.0
-        work[i, m + i] = 1.0
+            fw[o_work + i * (2 * m) + k] = 0.0
+        fw[o_work + i * (2 * m) + (m + i)] = 1.0
     for r in range(m):
-        j = head[r]
+        j = iw[o_head + r]
         if j < n:
             for i in range(m):
-                work[i, r] = A[i, j]
+                fw[o_work + i * (2 * m) + r] = A[i, j]
         else:
-            work[j - n, r] = -1.0
+            fw[o_work + (j - n) * (2 * m) + r] = -1.0
     for col in range(m):
         piv = col
-        best = abs(work[col, col])
+        best = abs(fw[o_work + col * (2 * m) + col])
         for i in range(col + 1, m):
-            v = abs(work[i, col])
+            v = abs(fw[o_work + i * (2 * m) + col])
             if v > best:
                 best = v
                 piv = i
@@ -105,101 +155,98 @@ def _refactor(A: np.ndarray, head: np.ndarray, binv: np.ndarray, work: np.ndarra
             return False
         if piv != col:
             for k in range(2 * m):
-                t = work[col, k]
-                work[col, k] = work[piv, k]
-                work[piv, k] = t
-        inv = 1.0 / work[col, col]
+                t = fw[o_work + col * (2 * m) + k]
+                fw[o_work + col * (2 * m) + k] = fw[o_work + piv * (2 * m) + k]
+                fw[o_work + piv * (2 * m) + k] = t
+        inv = 1.0 / fw[o_work + col * (2 * m) + col]
         for k in range(2 * m):
-            work[col, k] *= inv
+            fw[o_work + col * (2 * m) + k] *= inv
         for i in range(m):
             if i != col:
-                f = work[i, col]
+                f = fw[o_work + i * (2 * m) + col]
                 if f != 0.0:
                     for k in range(2 * m):
-                        work[i, k] -= f * work[col, k]
+                        fw[o_work + i * (2 * m) + k] -= f * fw[o_work + col * (2 * m) + k]
     for i in range(m):
         for k in range(m):
-            binv[i, k] = work[i, m + k]
+            fw[o_binv + i * m + k] = fw[o_work + i * (2 * m) + (m + k)]
     return True
 
 
-@jit
-def _basic_values(
-    A: np.ndarray, head: np.ndarray, state: np.ndarray, val: np.ndarray, binv: np.ndarray,
-    rhs: np.ndarray,
-) -> None:
+@jit(inline=True)
+def _basic_values(A: np.ndarray, iw: np.ndarray, fw: np.ndarray) -> None:
     """Recompute the basic values ``x_B = -B^{-1} N x_N`` from the nonbasic ones."""
+    o_head, o_state, _o_lo, _o_up, o_val, _o_cost, o_binv, _o_work, _o_cb, _o_y, _o_alpha, o_rhs, _o_at = _offsets(iw)
     m, n = A.shape
     for i in range(m):
-        rhs[i] = 0.0
+        fw[o_rhs + i] = 0.0
     for j in range(n):
-        if state[j] != _BASIC:
-            v = val[j]
+        if iw[o_state + j] != _BASIC:
+            v = fw[o_val + j]
             if v != 0.0:
                 for i in range(m):
-                    rhs[i] -= A[i, j] * v
+                    fw[o_rhs + i] -= A[i, j] * v
     for i in range(m):
-        if state[n + i] != _BASIC:
-            rhs[i] += val[n + i]
+        if iw[o_state + (n + i)] != _BASIC:
+            fw[o_rhs + i] += fw[o_val + (n + i)]
     for r in range(m):
         s = 0.0
         for i in range(m):
-            s += binv[r, i] * rhs[i]
-        val[head[r]] = s
+            s += fw[o_binv + r * m + i] * fw[o_rhs + i]
+        fw[o_val + (iw[o_head + r])] = s
 
 
-@jit
-def _accurate(
-    at: np.ndarray, head: np.ndarray, val: np.ndarray, cb: np.ndarray, y: np.ndarray, n: int, m: int,
-) -> bool:
+@jit(inline=True)
+def _accurate(iw: np.ndarray, fw: np.ndarray, n: int, m: int) -> bool:
     """Whether the current values and ``y`` satisfy ``[A -I] (x, s) = 0`` and
     ``B^T y = c_B`` to ``TOL_ACCURATE`` (relative): then the optimality (or infeasibility) certificate
     is exact enough without refactorising the updated ``B^{-1}``. (The workspace arrays may be
     larger than the LP: ``n`` and ``m`` are its size.)"""
+    o_head, _o_state, _o_lo, _o_up, o_val, _o_cost, _o_binv, _o_work, o_cb, o_y, _o_alpha, _o_rhs, o_at = _offsets(iw)
     scale = 1.0
     for j in range(n + m):
-        v = abs(val[j])
+        v = abs(fw[o_val + j])
         if v > scale:
             scale = v
     for i in range(m):
-        s = -val[n + i]
+        s = -fw[o_val + (n + i)]
         for j in range(n):
-            s += at[j, i] * val[j]
+            s += fw[o_at + j * m + i] * fw[o_val + j]
         if abs(s) > TOL_ACCURATE * scale:
             return False
     ymax = 1.0
     for i in range(m):
-        if abs(y[i]) > ymax:
-            ymax = abs(y[i])
+        if abs(fw[o_y + i]) > ymax:
+            ymax = abs(fw[o_y + i])
     for r in range(m):
-        j = head[r]
+        j = iw[o_head + r]
         if j < n:
-            d = cb[r]
+            d = fw[o_cb + r]
             for i in range(m):
-                d -= at[j, i] * y[i]
+                d -= fw[o_at + j * m + i] * fw[o_y + i]
         else:
-            d = cb[r] + y[j - n]
+            d = fw[o_cb + r] + fw[o_y + (j - n)]
         if abs(d) > TOL_ACCURATE * ymax:
             return False
     return True
 
 
-@jit
+@jit(inline=True)
 def _core(
     c: np.ndarray, A: np.ndarray, rl: np.ndarray, ru: np.ndarray, cl: np.ndarray,
     cu: np.ndarray, x_out: np.ndarray, y_out: np.ndarray, z_out: np.ndarray,
-    head: np.ndarray, state: np.ndarray, lo: np.ndarray, up: np.ndarray, val: np.ndarray,
-    cost: np.ndarray, binv: np.ndarray, work: np.ndarray, cb: np.ndarray, y: np.ndarray,
-    alpha: np.ndarray, rhs: np.ndarray, at: np.ndarray, max_iter: int, bland_after: int,
+    iw: np.ndarray, fw: np.ndarray, max_iter: int, bland_after: int,
 ) -> tuple[int, int]:
-    """Solve one LP with preallocated workspace; returns ``(status, iterations)``.
+    """Solve one LP in the workspace ``(iw, fw)`` of :func:`simplex_workspace`; returns
+    ``(status, iterations)``.
 
     On OPTIMAL ``x_out``, ``y_out``, ``z_out`` hold the primal solution, the row duals and
-    the column duals; ``head`` the final basis (variable index per row, logical ``i`` is
-    ``n + i``) and ``state`` the variable states. Otherwise the outputs are NaN.
+    the column duals; the basis ``head`` (variable index per row, logical ``i`` is ``n + i``)
+    and the variable states stay in ``iw`` (:func:`basis_of`). Otherwise the outputs are NaN.
     """
     m, n = A.shape
     nt = n + m
+    o_head, o_state, o_lo, o_up, o_val, o_cost, o_binv, _o_work, o_cb, o_y, o_alpha, _o_rhs, o_at = _offsets(iw)
     for j in range(n):
         x_out[j] = np.nan
         z_out[j] = np.nan
@@ -215,31 +262,31 @@ def _core(
     cmax = 0.0
     for j in range(n):
         for i in range(m):
-            at[j, i] = A[i, j]  # A^T: contiguous columns for pricing and alpha
-        lo[j] = cl[j]
-        up[j] = cu[j]
-        cost[j] = c[j]
+            fw[o_at + j * m + i] = A[i, j]  # A^T: contiguous columns for pricing and alpha
+        fw[o_lo + j] = cl[j]
+        fw[o_up + j] = cu[j]
+        fw[o_cost + j] = c[j]
         if abs(c[j]) > cmax:
             cmax = abs(c[j])
         if cl[j] > -np.inf:
-            state[j] = _AT_LOWER
-            val[j] = cl[j]
+            iw[o_state + j] = _AT_LOWER
+            fw[o_val + j] = cl[j]
         elif cu[j] < np.inf:
-            state[j] = _AT_UPPER
-            val[j] = cu[j]
+            iw[o_state + j] = _AT_UPPER
+            fw[o_val + j] = cu[j]
         else:
-            state[j] = _FREE
-            val[j] = 0.0
+            iw[o_state + j] = _FREE
+            fw[o_val + j] = 0.0
     for i in range(m):
-        lo[n + i] = rl[i]
-        up[n + i] = ru[i]
-        cost[n + i] = 0.0
-        state[n + i] = _BASIC
-        head[i] = n + i
+        fw[o_lo + (n + i)] = rl[i]
+        fw[o_up + (n + i)] = ru[i]
+        fw[o_cost + (n + i)] = 0.0
+        iw[o_state + (n + i)] = _BASIC
+        iw[o_head + i] = n + i
         for k in range(m):
-            binv[i, k] = 0.0
-        binv[i, i] = -1.0
-    _basic_values(A, head, state, val, binv, rhs)
+            fw[o_binv + i * m + k] = 0.0
+        fw[o_binv + i * m + i] = -1.0
+    _basic_values(A, iw, fw)
     tol_d2 = TOL_DUAL * (1.0 + cmax)
     fresh = True
     since_refactor = 0
@@ -249,43 +296,43 @@ def _core(
         # ---- phase and basic costs
         phase1 = False
         for r in range(m):
-            j = head[r]
-            v = val[j]
-            if v < lo[j] - TOL_PRIMAL:
-                cb[r] = -1.0
+            j = iw[o_head + r]
+            v = fw[o_val + j]
+            if v < fw[o_lo + j] - TOL_PRIMAL:
+                fw[o_cb + r] = -1.0
                 phase1 = True
-            elif v > up[j] + TOL_PRIMAL:
-                cb[r] = 1.0
+            elif v > fw[o_up + j] + TOL_PRIMAL:
+                fw[o_cb + r] = 1.0
                 phase1 = True
             else:
-                cb[r] = 0.0
+                fw[o_cb + r] = 0.0
         if not phase1:
             for r in range(m):
-                cb[r] = cost[head[r]]
+                fw[o_cb + r] = fw[o_cost + (iw[o_head + r])]
         tol_d = TOL_DUAL if phase1 else tol_d2
         # ---- y = B^{-T} c_B
         for i in range(m):
-            y[i] = 0.0
+            fw[o_y + i] = 0.0
         for r in range(m):
-            f = cb[r]
+            f = fw[o_cb + r]
             if f != 0.0:
                 for i in range(m):
-                    y[i] += f * binv[r, i]
+                    fw[o_y + i] += f * fw[o_binv + r * m + i]
         # ---- pricing
         bland = degenerate >= bland_after
         q = -1
         qdir = 0.0
         best = 0.0
         for j in range(nt):
-            st = state[j]
-            if st == _BASIC or lo[j] == up[j]:
+            st = iw[o_state + j]
+            if st == _BASIC or fw[o_lo + j] == fw[o_up + j]:
                 continue
             if j < n:
-                d = 0.0 if phase1 else cost[j]
+                d = 0.0 if phase1 else fw[o_cost + j]
                 for i in range(m):
-                    d -= at[j, i] * y[i]
+                    d -= fw[o_at + j * m + i] * fw[o_y + i]
             else:
-                d = y[j - n]
+                d = fw[o_y + (j - n)]
             if st == _AT_LOWER:
                 if d >= -tol_d:
                     continue
@@ -307,12 +354,12 @@ def _core(
                 q = j
                 qdir = dr
         if q < 0:
-            if not fresh and _accurate(at, head, val, cb, y, n, m):
+            if not fresh and _accurate(iw, fw, n, m):
                 fresh = True  # the updated inverse is still accurate: no refactorisation
             if not fresh:
-                if not _refactor(A, head, binv, work):
+                if not _refactor(A, iw, fw):
                     return SINGULAR, it
-                _basic_values(A, head, state, val, binv, rhs)
+                _basic_values(A, iw, fw)
                 fresh = True
                 since_refactor = 0
                 continue
@@ -327,42 +374,42 @@ def _core(
             for r in range(m):
                 s = 0.0
                 for i in range(m):
-                    s += binv[r, i] * at[q, i]
-                alpha[r] = s
+                    s += fw[o_binv + r * m + i] * fw[o_at + q * m + i]
+                fw[o_alpha + r] = s
         else:
             for r in range(m):
-                alpha[r] = -binv[r, q - n]
-        rng = up[q] - lo[q]  # inf for free or one-sided variables
+                fw[o_alpha + r] = -fw[o_binv + r * m + (q - n)]
+        rng = fw[o_up + q] - fw[o_lo + q]  # inf for free or one-sided variables
         leave = -1
         to_upper = False
         step = 0.0
         if bland:
             tmin = np.inf
             for r in range(m):
-                dlt = -qdir * alpha[r]
+                dlt = -qdir * fw[o_alpha + r]
                 if abs(dlt) <= TOL_PIVOT:
                     continue
-                j = head[r]
-                v = val[j]
+                j = iw[o_head + r]
+                v = fw[o_val + j]
                 ratio = np.inf
                 hit_up = False
-                if phase1 and v < lo[j] - TOL_PRIMAL:
+                if phase1 and v < fw[o_lo + j] - TOL_PRIMAL:
                     if dlt > 0.0:
-                        ratio = (lo[j] - v) / dlt
-                elif phase1 and v > up[j] + TOL_PRIMAL:
+                        ratio = (fw[o_lo + j] - v) / dlt
+                elif phase1 and v > fw[o_up + j] + TOL_PRIMAL:
                     if dlt < 0.0:
-                        ratio = (v - up[j]) / -dlt
+                        ratio = (v - fw[o_up + j]) / -dlt
                         hit_up = True
                 elif dlt < 0.0:
-                    if lo[j] > -np.inf:
-                        ratio = max(v - lo[j], 0.0) / -dlt
-                elif up[j] < np.inf:
-                    ratio = max(up[j] - v, 0.0) / dlt
+                    if fw[o_lo + j] > -np.inf:
+                        ratio = max(v - fw[o_lo + j], 0.0) / -dlt
+                elif fw[o_up + j] < np.inf:
+                    ratio = max(fw[o_up + j] - v, 0.0) / dlt
                     hit_up = True
                 if ratio == np.inf:
                     continue
                 eps = TOL_ACCURATE * (1.0 + ratio)
-                if leave < 0 or ratio < tmin - eps or (ratio <= tmin + eps and j < head[leave]):
+                if leave < 0 or ratio < tmin - eps or (ratio <= tmin + eps and j < iw[o_head + leave]):
                     if ratio < tmin:
                         tmin = ratio
                     leave = r
@@ -376,28 +423,28 @@ def _core(
             # Harris pass 1: largest step keeping every basic within its relaxed bounds
             tmax = rng
             for r in range(m):
-                dlt = -qdir * alpha[r]
+                dlt = -qdir * fw[o_alpha + r]
                 if abs(dlt) <= TOL_PIVOT:
                     continue
-                j = head[r]
-                v = val[j]
-                if phase1 and v < lo[j] - TOL_PRIMAL:
+                j = iw[o_head + r]
+                v = fw[o_val + j]
+                if phase1 and v < fw[o_lo + j] - TOL_PRIMAL:
                     if dlt > 0.0:
-                        t = (lo[j] - v + TOL_HARRIS) / dlt
+                        t = (fw[o_lo + j] - v + TOL_HARRIS) / dlt
                         if t < tmax:
                             tmax = t
-                elif phase1 and v > up[j] + TOL_PRIMAL:
+                elif phase1 and v > fw[o_up + j] + TOL_PRIMAL:
                     if dlt < 0.0:
-                        t = (v - up[j] + TOL_HARRIS) / -dlt
+                        t = (v - fw[o_up + j] + TOL_HARRIS) / -dlt
                         if t < tmax:
                             tmax = t
                 elif dlt < 0.0:
-                    if lo[j] > -np.inf:
-                        t = (v - lo[j] + TOL_HARRIS) / -dlt
+                    if fw[o_lo + j] > -np.inf:
+                        t = (v - fw[o_lo + j] + TOL_HARRIS) / -dlt
                         if t < tmax:
                             tmax = t
-                elif up[j] < np.inf:
-                    t = (up[j] - v + TOL_HARRIS) / dlt
+                elif fw[o_up + j] < np.inf:
+                    t = (fw[o_up + j] - v + TOL_HARRIS) / dlt
                     if t < tmax:
                         tmax = t
             if rng <= tmax:
@@ -406,26 +453,26 @@ def _core(
                 # pass 2: among the rows whose exact ratio is within tmax, the largest pivot
                 bestpiv = 0.0
                 for r in range(m):
-                    dlt = -qdir * alpha[r]
+                    dlt = -qdir * fw[o_alpha + r]
                     adl = abs(dlt)
                     if adl <= TOL_PIVOT:
                         continue
-                    j = head[r]
-                    v = val[j]
+                    j = iw[o_head + r]
+                    v = fw[o_val + j]
                     ratio = np.inf
                     hit_up = False
-                    if phase1 and v < lo[j] - TOL_PRIMAL:
+                    if phase1 and v < fw[o_lo + j] - TOL_PRIMAL:
                         if dlt > 0.0:
-                            ratio = (lo[j] - v) / dlt
-                    elif phase1 and v > up[j] + TOL_PRIMAL:
+                            ratio = (fw[o_lo + j] - v) / dlt
+                    elif phase1 and v > fw[o_up + j] + TOL_PRIMAL:
                         if dlt < 0.0:
-                            ratio = (v - up[j]) / -dlt
+                            ratio = (v - fw[o_up + j]) / -dlt
                             hit_up = True
                     elif dlt < 0.0:
-                        if lo[j] > -np.inf:
-                            ratio = (v - lo[j]) / -dlt
-                    elif up[j] < np.inf:
-                        ratio = (up[j] - v) / dlt
+                        if fw[o_lo + j] > -np.inf:
+                            ratio = (v - fw[o_lo + j]) / -dlt
+                    elif fw[o_up + j] < np.inf:
+                        ratio = (fw[o_up + j] - v) / dlt
                         hit_up = True
                     if ratio <= tmax and adl > bestpiv:
                         bestpiv = adl
@@ -442,56 +489,56 @@ def _core(
             return UNBOUNDED, it
         # ---- move
         if step != 0.0:
-            val[q] += qdir * step
+            fw[o_val + q] += qdir * step
             for r in range(m):
-                val[head[r]] -= qdir * step * alpha[r]
+                fw[o_val + (iw[o_head + r])] -= qdir * step * fw[o_alpha + r]
         if step <= TOL_DEGENERATE:
             degenerate += 1
         else:
             degenerate = 0
         fresh = False
         if leave < 0:
-            state[q] = _AT_UPPER if qdir > 0.0 else _AT_LOWER
-            val[q] = up[q] if qdir > 0.0 else lo[q]
+            iw[o_state + q] = _AT_UPPER if qdir > 0.0 else _AT_LOWER
+            fw[o_val + q] = fw[o_up + q] if qdir > 0.0 else fw[o_lo + q]
             continue
-        p = head[leave]
+        p = iw[o_head + leave]
         if to_upper:
-            state[p] = _AT_UPPER
-            val[p] = up[p]
+            iw[o_state + p] = _AT_UPPER
+            fw[o_val + p] = fw[o_up + p]
         else:
-            state[p] = _AT_LOWER
-            val[p] = lo[p]
-        state[q] = _BASIC
-        head[leave] = q
-        # ---- B^{-1} update (pivot on alpha[leave])
-        inv = 1.0 / alpha[leave]
+            iw[o_state + p] = _AT_LOWER
+            fw[o_val + p] = fw[o_lo + p]
+        iw[o_state + q] = _BASIC
+        iw[o_head + leave] = q
+        # ---- B^{-1} update (pivot on fw[o_alpha + leave])
+        inv = 1.0 / fw[o_alpha + leave]
         for k in range(m):
-            binv[leave, k] *= inv
+            fw[o_binv + leave * m + k] *= inv
         for r in range(m):
             if r != leave:
-                f = alpha[r]
+                f = fw[o_alpha + r]
                 if f != 0.0:
                     for k in range(m):
-                        binv[r, k] -= f * binv[leave, k]
+                        fw[o_binv + r * m + k] -= f * fw[o_binv + leave * m + k]
         since_refactor += 1
         if since_refactor >= REFACTOR_EVERY:
-            if not _refactor(A, head, binv, work):
+            if not _refactor(A, iw, fw):
                 return SINGULAR, it
-            _basic_values(A, head, state, val, binv, rhs)
+            _basic_values(A, iw, fw)
             since_refactor = 0
             fresh = True
     # ---- optimal: extract x, y, z with exact complementarity and clean signs
     for j in range(n):
-        x_out[j] = val[j]
+        x_out[j] = fw[o_val + j]
     for i in range(m):
-        yi = y[i]
-        st = state[n + i]
+        yi = fw[o_y + i]
+        st = iw[o_state + (n + i)]
         wrong = (st == _AT_LOWER and yi < 0.0) or (st == _AT_UPPER and yi > 0.0)
-        if st == _BASIC or st == _FREE or (wrong and lo[n + i] < up[n + i]):  # noqa: SIM109
+        if st == _BASIC or st == _FREE or (wrong and fw[o_lo + (n + i)] < fw[o_up + (n + i)]):  # noqa: SIM109
             yi = 0.0
         y_out[i] = yi
     for j in range(n):
-        st = state[j]
+        st = iw[o_state + j]
         if st == _BASIC:
             z_out[j] = 0.0
             continue
@@ -499,7 +546,7 @@ def _core(
         for i in range(m):
             d -= A[i, j] * y_out[i]
         wrong = (st == _AT_LOWER and d < 0.0) or (st == _AT_UPPER and d > 0.0)
-        if st == _FREE or (wrong and lo[j] < up[j]):
+        if st == _FREE or (wrong and fw[o_lo + j] < fw[o_up + j]):
             d = 0.0
         z_out[j] = d
     return OPTIMAL, it
@@ -512,26 +559,12 @@ def solve_one(
 ) -> tuple[int, int, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Solve one LP; returns ``(status, iterations, x, row_dual, col_dual, basis)``."""
     m, n = A.shape
-    nt = n + m
     x = np.empty(n)
     yo = np.empty(m)
     z = np.empty(n)
-    head = np.empty(m, dtype=np.int64)
-    state = np.empty(nt, dtype=np.int64)
-    lo = np.empty(nt)
-    up = np.empty(nt)
-    val = np.empty(nt)
-    cost = np.empty(nt)
-    binv = np.empty((m, m))
-    work = np.empty((m, 2 * m))
-    cb = np.empty(m)
-    y = np.empty(m)
-    alpha = np.empty(m)
-    rhs = np.empty(m)
-    at = np.empty((n, m))
-    status, it = _core(c, A, rl, ru, cl, cu, x, yo, z, head, state, lo, up, val, cost, binv,
-                       work, cb, y, alpha, rhs, at, max_iter, bland_after)
-    return status, it, x, yo, z, head
+    iw, fw = simplex_workspace(m, n)
+    status, it = _core(c, A, rl, ru, cl, cu, x, yo, z, iw, fw, max_iter, bland_after)
+    return status, it, x, yo, z, basis_of(iw, m)
 
 
 @jit
@@ -542,24 +575,9 @@ def solve_batch(
 ) -> None:
     """Solve ``c.shape[0]`` LPs of one shape into the given output arrays (one workspace)."""
     nb, m, n = A.shape
-    nt = n + m
-    head = np.empty(m, dtype=np.int64)
-    state = np.empty(nt, dtype=np.int64)
-    lo = np.empty(nt)
-    up = np.empty(nt)
-    val = np.empty(nt)
-    cost = np.empty(nt)
-    binv = np.empty((m, m))
-    work = np.empty((m, 2 * m))
-    cb = np.empty(m)
-    y = np.empty(m)
-    alpha = np.empty(m)
-    rhs = np.empty(m)
-    at = np.empty((n, m))
+    iw, fw = simplex_workspace(m, n)
     for b in range(nb):
-        st, it = _core(c[b], A[b], rl[b], ru[b], cl[b], cu[b], x[b], yo[b], z[b], head, state,
-                       lo, up, val, cost, binv, work, cb, y, alpha, rhs, at, max_iter,
-                       bland_after)
+        st, it = _core(c[b], A[b], rl[b], ru[b], cl[b], cu[b], x[b], yo[b], z[b], iw, fw, max_iter, bland_after)
         status[b] = st
         iters[b] = it
         if st == OPTIMAL:
