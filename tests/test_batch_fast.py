@@ -70,3 +70,23 @@ def test_fast_batch_command(tmp_path: Path, capsys: pytest.CaptureFixture[str]) 
         if r["ok"]:  # --only motion: the motion section and nothing else
             assert set(r) == {"index", "ok", "engine", "n_q", "n_c", "motion"}, sorted(r)
             assert set(r["motion"]) == {"status", "object_velocity", "contact_forces", "contact_modes"}
+
+
+def test_columns_give_the_grasps_arrays() -> None:
+    """The vectorised arrays of the fast path are those of Grasp.centered_arrays, grasp by grasp."""
+    from quasigrasp.batch.records import kernel_arrays
+    from quasigrasp.files.grasp_columns import columns_from_records
+    from quasigrasp.files.grasp_file import grasp_from_dict
+
+    recs = [r for r in _records(5) if isinstance(r, dict) and "contacts" in r and "hand" not in r]
+    groups, slow = columns_from_records(recs)
+    assert sum(len(g) for g in groups) + len(slow) == len(recs) and len(slow) < len(recs) // 4
+    for g in groups:
+        w, gx, b, length, s = kernel_arrays(g)
+        for k, i in enumerate(g.index.tolist()):
+            grasp = grasp_from_dict(recs[i])
+            w0, g0, b0, l0, s0 = grasp.centered_arrays()
+            scale = 1.0 + np.abs(w0).max()
+            assert np.allclose(w[k], w0, atol=1e-12 * scale) and np.allclose(s[k], s0, atol=1e-12 * scale)
+            assert np.allclose(gx[k], g0, atol=1e-12 * (1.0 + np.abs(g0).max()))
+            assert np.array_equal(b[k], b0) and length[k] == pytest.approx(l0, rel=1e-14)

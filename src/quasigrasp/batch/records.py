@@ -1,8 +1,5 @@
-"""Batch analysis: many grasps in one call, a bad record never losing the good ones.
-
-Batch files are read by :mod:`quasigrasp.files.batch_records` (a record that does not parse
-is a :class:`~quasigrasp.validation.GraspInputError` in its place, reported here as an error
-record).
+"""Batch analysis of records in memory: the full analysis record by record, or the compiled kernels
+on stacked arrays, shape by shape (``--fast``).
 
 ``analyze_records(records)`` takes parsed grasp dictionaries (the grasp-file form) and
 yields one result dictionary per record, in order: ``{"index": i, "ok": true, ...analysis}``
@@ -16,34 +13,52 @@ or ``{"index": i, "ok": false, "error": "field: problem"}``.
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Iterator
+from collections.abc import Iterable, Iterator, Sequence
 from typing import Any
 
 import numpy as np
 
-from . import batch_kernels as bk
-from .analysis import analyze
-from .files.grasp_file import grasp_from_dict
-from .motion import predict_motion
-from .validation import GraspInputError
+from .. import batch_kernels as bk
+from ..analysis import analyze
+from ..files.batch_output import ResultBlock, merge_results
+from ..files.grasp_columns import ContactColumns, columns_from_records, finish_groups
+from ..files.grasp_file import grasp_from_dict
+from ..grasp import Grasp
+from ..motion import predict_motion
+from ..validation import GraspInputError
 
-__all__ = ["analyze_records", "analyze_records_fast"]
+__all__ = ["analyze_columns", "analyze_records", "analyze_records_fast", "error_result", "kernel_arrays"]
+
+#: the sections the compiled kernels answer (``--fast``)
+FAST_SECTIONS = ("form_closure", "strong_force_closure", "closure", "motion")
+_ALWAYS = ("index", "ok", "n_q", "n_c", "engine")
 
 
-def analyze_records(records: Iterable[Any], engine: str = "highs", sections: tuple[str, ...] = ()) -> Iterator[dict]:
-    """Analyse each record; errors become records with ``ok: false`` (never raised)."""
-    for index, record in enumerate(records):
-        if isinstance(record, GraspInputError):
-            yield {"index": index, "ok": False, "error": str(record)}
+def error_result(index: int, exc: BaseException, where: dict[str, int] | None = None) -> dict[str, Any]:
+    """The result of a bad record: ``{"index", "ok": false, "error"}`` (and its line or row)."""
+    if isinstance(exc, GraspInputError):
+        message = str(exc)
+    else:
+        message = f"internal: {exc.__class__.__name__}: {exc}"
+    out: dict[str, Any] = {"index": index, "ok": False, "error": message}
+    if where:
+        out.update(where)
+    return out
+
+
+def analyze_records(records: Iterable[Any], engine: str = "highs", sections: tuple[str, ...] = (),
+                    start: int = 0) -> Iterator[dict]:
+    """Analyse each record; errors become records with ``ok: false`` (never raised). Indices
+    count from ``start``."""
+    for index, record in enumerate(records, start=start):
+        if isinstance(record, BaseException):
+            yield error_result(index, record)
             continue
         try:
-            grasp = grasp_from_dict(record)
+            grasp = record if isinstance(record, Grasp) else grasp_from_dict(record)
             result = analyze(grasp, engine=engine).to_dict()
-        except GraspInputError as exc:
-            yield {"index": index, "ok": False, "error": str(exc)}
-            continue
         except Exception as exc:  # one record's failure must not lose the others: report it
-            yield {"index": index, "ok": False, "error": f"internal: {exc.__class__.__name__}: {exc}"}
+            yield error_result(index, exc)
             continue
         out = {"index": index, "ok": True}
         if isinstance(record, dict) and isinstance(record.get("name"), str):
@@ -54,88 +69,252 @@ def analyze_records(records: Iterable[Any], engine: str = "highs", sections: tup
         yield out
 
 
-def analyze_records_fast(records: Iterable[Any], sections: tuple[str, ...] = ()) -> list[dict]:
+def analyze_records_fast(records: Sequence[Any] | Iterable[Any], sections: tuple[str, ...] = (),
+                         start: int = 0) -> list[dict]:
     """The core keys (closure and motion) for every record, through the compiled batch kernels.
 
-    Records are parsed (bad ones become ``ok: false`` records), grouped by shape (n_q, n_c)
-    and analysed one group per call of :func:`~quasigrasp.batch_kernels.predict_motion_batch`,
+    Plain contact-form records are checked and stacked per shape (n_q, n_c) at once
+    (:mod:`quasigrasp.files.grasp_columns`); every other record is parsed by
+    :func:`~quasigrasp.files.grasp_file.grasp_from_dict` (bad ones become ``ok: false`` records,
+    with the same errors either way). Each shape group is analysed by one call of
+    :func:`~quasigrasp.batch_kernels.predict_motion_batch`,
     :func:`~quasigrasp.batch_kernels.form_closure_batch` and
-    :func:`~quasigrasp.batch_kernels.strong_force_closure_batch`, each grasp normalised exactly
-    as :meth:`~quasigrasp.grasp.Grasp.normalized` does. Indeterminate grasps that know their
-    inertia are re-run through :func:`~quasigrasp.predict_motion` for the least kinetic energy
-    tie-break. Each result: ``form_closure`` (form_closure, measure), ``strong_force_closure``
-    (strong_force_closure, objective), ``closure`` and ``motion`` (status, object_velocity,
-    contact_forces, contact_modes), in input order.
+    :func:`~quasigrasp.batch_kernels.strong_force_closure_batch` (only those the ``sections``
+    need), each grasp normalised as :meth:`~quasigrasp.grasp.Grasp.normalized` does: moments
+    about the contacts' centroid, the length scale of the contacts. Indeterminate grasps are
+    re-run through :func:`~quasigrasp.predict_motion` for its tie-break (least norm about the
+    reference point, or least kinetic energy). Each result: ``form_closure`` (form_closure,
+    measure), ``strong_force_closure`` (strong_force_closure, objective), ``closure`` (as
+    :func:`~quasigrasp.analysis.closure_type`: "none" where no compressive forces balance g_ext)
+    and ``motion`` (status, object_velocity, contact_forces, contact_modes), in input order. A
+    grasp's answer does not depend on the other records (a shape group whose kernels fail is halved
+    until the grasps at fault are found; they get the full analysis).
     """
-    out: list[dict | None] = []
-    groups: dict[tuple[int, int], list[tuple[int, Any]]] = {}
-    for index, record in enumerate(records):
-        if isinstance(record, GraspInputError):
-            out.append({"index": index, "ok": False, "error": str(record)})
-            continue
+    records = records if isinstance(records, Sequence) else list(records)
+    groups, slow = columns_from_records(records, start=start)
+    objects: list[tuple[int, Grasp]] = []
+    out: dict[int, dict] = {}
+    for k in slow:
+        record = records[k]
         try:
-            grasp = grasp_from_dict(record)
-        except GraspInputError as exc:
-            out.append({"index": index, "ok": False, "error": str(exc)})
-            continue
+            if isinstance(record, BaseException):
+                raise record
+            objects.append((start + k, record if isinstance(record, Grasp) else grasp_from_dict(record)))
         except Exception as exc:  # never lose the other records
-            out.append({"index": index, "ok": False, "error": f"internal: {exc.__class__.__name__}: {exc}"})
-            continue
-        out.append(None)
-        groups.setdefault((grasp.n_q, grasp.n_c), []).append((index, grasp))
-    for items in groups.values():
+            out[start + k] = error_result(start + k, exc)
+    blocks, more = analyze_columns(groups, objects, sections)
+    out.update(more)
+    return merge_results(blocks, out)
+
+
+# ------------------------------------------------------------------------------ the columns
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Row-wise a x b (planar: the scalar a_x b_y - a_y b_x)."""
+    if a.shape[-1] == 2:
+        return a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
+    return np.stack([a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1], a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2],
+                     a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]], axis=-1)
+
+
+def kernel_arrays(c: ContactColumns) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """``(W, g, b, L, S)`` of the grasps of ``c`` for the batch kernels, as
+    :meth:`~quasigrasp.grasp.Grasp.centered_arrays` gives them: W and g with moments about the
+    contacts' centroid, b = J_n theta_dot, L the length scale (the farthest contact or centre of
+    mass from the centroid; 1 when all coincide) and S the wrench shift, whose transpose maps a
+    twist about the centroid back to the reference point (the origin)."""
+    p, n = c.points, c.normals
+    nb, nc, d = p.shape
+    n_q = 3 if d == 2 else 6
+    u = n / np.sqrt(np.add.reduce(n * n, axis=2))[..., None]
+    center = p.sum(axis=1) / nc
+    rel = p - center[:, None, :]
+    far = np.add.reduce(rel * rel, axis=2).max(axis=1)
+    if c.external_wrench is None:
+        assert c.mass is not None and c.center_of_mass is not None and c.acceleration is not None
+        rc = c.center_of_mass - center
+        far = np.maximum(far, np.add.reduce(rc * rc, axis=1))
+        force = c.mass[:, None] * c.acceleration
+        moment = _cross(rc, force)
+    else:
+        force = c.external_wrench[:, :d]
+        moment = c.external_wrench[:, d:] - (_cross(center, force)[:, None] if d == 2 else _cross(center, force))
+        moment = moment.reshape(nb, -1)
+    far = np.sqrt(far)
+    length = np.where(far > 0.0, far, 1.0)
+    w = np.empty((nb, n_q, nc))
+    w[:, :d] = u.transpose(0, 2, 1)
+    if d == 2:
+        w[:, 2] = _cross(rel, u)
+    else:
+        w[:, 3:] = _cross(rel, u).transpose(0, 2, 1)
+    w += 0.0
+    g = np.concatenate([force, moment.reshape(nb, -1)], axis=1) + 0.0
+    if c.hand_velocity is None:
+        b = np.zeros((nb, nc))
+    else:
+        hv = c.hand_velocity
+        b = np.add.reduce(u * hv, axis=2)
+        b = np.where(np.abs(b) <= 1e-12 * np.sqrt(np.add.reduce(hv * hv, axis=2)), 0.0, b) + 0.0
+    s = np.zeros((nb, n_q, n_q))
+    s[:, np.arange(n_q), np.arange(n_q)] = 1.0
+    if d == 2:
+        s[:, 2, 0], s[:, 2, 1] = center[:, 1], -center[:, 0]
+    else:
+        cx, cy, cz = center[:, 0], center[:, 1], center[:, 2]  # the moment rows: m - c x f
+        s[:, 3, 1], s[:, 3, 2] = cz, -cy
+        s[:, 4, 0], s[:, 4, 2] = -cz, cx
+        s[:, 5, 0], s[:, 5, 1] = cy, -cx
+    return np.ascontiguousarray(w), g, b, length, s
+
+
+class _Stack:
+    """The kernel inputs of one shape, from columns and from Grasp objects."""
+
+    def __init__(self) -> None:
+        self.parts: list[tuple[np.ndarray, ...]] = []
+        self.index: list[np.ndarray] = []
+        self.grasp_of: list[Any] = []  # per part: columns (grasps made on demand) or a list of Grasps
+
+    def add_columns(self, c: ContactColumns) -> None:
+        self.parts.append(kernel_arrays(c))
+        self.index.append(c.index)
+        self.grasp_of.append(c)
+
+    def add_grasps(self, items: list[tuple[int, Grasp]]) -> None:
+        arrays = [g.centered_arrays() for _, g in items]
+        w = np.stack([a[0] for a in arrays])
+        gx = np.stack([a[1] for a in arrays])
+        b = np.stack([a[2] for a in arrays])
+        length = np.array([g.normalized().length_scale for _, g in items])
+        s = np.stack([a[4] for a in arrays])
+        self.parts.append((np.ascontiguousarray(w), gx, b, length, s))
+        self.index.append(np.array([i for i, _ in items], dtype=np.int64))
+        self.grasp_of.append([g for _, g in items])
+
+    def grasp(self, k: int) -> Grasp:
+        for part, idx in zip(self.grasp_of, self.index, strict=True):
+            if k < len(idx):
+                return grasp_from_dict(part.grasp_dict(k)) if isinstance(part, ContactColumns) else part[k]
+            k -= len(idx)
+        raise IndexError(k)
+
+    def arrays(self) -> tuple[np.ndarray, ...]:
+        if len(self.parts) == 1:
+            return self.parts[0]
+        return tuple(np.concatenate([p[j] for p in self.parts]) for j in range(5))
+
+    def all_index(self) -> np.ndarray:
+        return np.concatenate(self.index) if self.index else np.zeros(0, dtype=np.int64)
+
+
+class _Rows:
+    """Some rows of a stack (a half of one whose kernels failed)."""
+
+    def __init__(self, stack: _Stack | _Rows, rows: np.ndarray) -> None:
+        self._stack, self._rows = stack, rows
+        self._arrays = tuple(a[rows] for a in stack.arrays())
+        self._index = stack.all_index()[rows]
+
+    def arrays(self) -> tuple[np.ndarray, ...]:
+        return self._arrays
+
+    def all_index(self) -> np.ndarray:
+        return self._index
+
+    def grasp(self, k: int) -> Grasp:
+        return self._stack.grasp(int(self._rows[k]))
+
+
+def analyze_columns(groups: list[ContactColumns], objects: list[tuple[int, Grasp]],
+                    sections: tuple[str, ...] = ()) -> tuple[list[ResultBlock], dict[int, dict]]:
+    """The ``--fast`` results of checked columns and of Grasp objects: blocks of arrays, one per
+    shape (or part of one), and dictionaries (index -> result) for the grasps the kernels could not
+    take, which got the full analysis."""
+    stacks: dict[tuple[int, int], _Stack] = {}
+    for c in finish_groups(groups):
+        stacks.setdefault((c.n_q, c.n_c), _Stack()).add_columns(c)
+    by_shape: dict[tuple[int, int], list[tuple[int, Grasp]]] = {}
+    for index, grasp in objects:
+        by_shape.setdefault((grasp.n_q, grasp.n_c), []).append((index, grasp))
+    out: dict[int, dict] = {}
+    for key, items in by_shape.items():
         try:
-            _fast_group(items, sections, out)
-        except Exception:  # a failing group falls back to the full analysis, record by record
-            for index, grasp in items:
-                try:
-                    full = analyze(grasp).to_dict()
-                    keep = ("form_closure", "strong_force_closure", "closure", "motion")
-                    result = {"index": index, "ok": True, "n_q": grasp.n_q, "n_c": grasp.n_c,
-                              **{k: full[k] for k in keep}, "engine": "highs"}
-                    if sections:
-                        result = {key: v for key, v in result.items()
-                                  if key in sections or key in ("index", "ok", "n_q", "n_c", "engine")}
-                    out[index] = result
-                except Exception as exc:
-                    out[index] = {"index": index, "ok": False, "error": f"internal: {exc.__class__.__name__}: {exc}"}
-    return [r for r in out if r is not None]
+            stacks.setdefault(key, _Stack()).add_grasps(items)
+        except Exception:  # (a grasp whose arrays cannot be made: the full analysis says why)
+            odd = _Stack()
+            odd.grasp_of.append([g for _, g in items])
+            odd.index.append(np.array([i for i, _ in items], dtype=np.int64))
+            _one_by_one(odd, sections, out)
+    blocks: list[ResultBlock] = []
+    for stack in stacks.values():
+        _fast_or_halves(stack, sections, blocks, out)
+    return blocks, out
 
 
-def _fast_group(items: list[tuple[int, Any]], sections: tuple[str, ...], out: list[dict | None]) -> None:
-    """One shape group of :func:`analyze_records_fast`, written into ``out``."""
-    grasps = [g for _, g in items]
-    arrays = [g.centered_arrays() for g in grasps]  # moments about each grasp's centre
-    w = np.stack([a[0] for a in arrays])
-    gx = np.stack([a[1] for a in arrays])
-    b = np.stack([a[2] for a in arrays])
-    length = np.array([g.normalized().length_scale for g in grasps])
-    motion = bk.predict_motion_batch(w, gx, b, length_scale=length)
-    fc, d = bk.form_closure_batch(w, length_scale=length)
-    sfc, objective = bk.strong_force_closure_batch(w, gx, length_scale=length)
-    names = motion.status_names()
-    for k, (index, grasp) in enumerate(items):
-        status = names[k]
-        q = arrays[k][4].T @ motion.object_velocity[k]  # the twist about the grasp's reference point
-        c = motion.contact_forces[k]
-        modes = ["maintained" if m else "breaking" for m in motion.maintained[k]]
-        ok_motion = status in ("first_order_stable", "indeterminate")
-        if status == "indeterminate":  # the tie-break (least norm about the reference point, or KE)
-            ref = predict_motion(grasp)
-            q, c, modes = ref.object_velocity, ref.contact_forces, list(ref.contact_modes or ())
-        result = {
-            "index": index, "ok": True, "n_q": grasp.n_q, "n_c": grasp.n_c,
-            "form_closure": {"form_closure": bool(fc[k]), "measure": float(d[k])},
-            "strong_force_closure": {"strong_force_closure": bool(sfc[k]),
-                                     "objective": None if not np.isfinite(objective[k]) else float(objective[k])},
-            "closure": "form" if fc[k] else ("strong_force" if sfc[k] else "force"),
-            "motion": {"status": status,
-                       "object_velocity": np.asarray(q).tolist() if ok_motion else None,
-                       "contact_forces": np.asarray(c).tolist() if ok_motion else None,
-                       "contact_modes": modes if ok_motion else None},
-            "engine": "fast",
-        }
-        if sections:
-            result = {key: v for key, v in result.items()
-                      if key in sections or key in ("index", "ok", "n_q", "n_c", "engine")}
-        out[index] = result
+def _fast_or_halves(stack: _Stack | _Rows, sections: tuple[str, ...], blocks: list[ResultBlock],
+                    out: dict[int, dict]) -> None:
+    """The kernels on a stack; should they fail, on each half, down to single grasps, which then get
+    the full analysis: a grasp's answer never depends on the others in its chunk."""
+    try:
+        _fast_stack(stack, sections, blocks)
+        return
+    except Exception:
+        pass
+    n = len(stack.all_index())
+    if n <= 1:
+        _one_by_one(stack, sections, out)
+        return
+    for rows in (np.arange(n // 2), np.arange(n // 2, n)):
+        _fast_or_halves(_Rows(stack, rows), sections, blocks, out)
+
+
+def _one_by_one(stack: _Stack | _Rows, sections: tuple[str, ...], out: dict[int, dict]) -> None:
+    index = stack.all_index().tolist()
+    for k, i in enumerate(index):
+        try:
+            grasp = stack.grasp(k)
+            full = analyze(grasp).to_dict()
+            result = {"index": i, "ok": True, "n_q": grasp.n_q, "n_c": grasp.n_c,
+                      **{key: full[key] for key in FAST_SECTIONS}, "engine": "highs"}
+            if sections:
+                result = {key: v for key, v in result.items() if key in sections or key in _ALWAYS}
+            out[i] = result
+        except Exception as exc:
+            out[i] = error_result(i, exc)
+
+
+def _fast_stack(stack: _Stack | _Rows, sections: tuple[str, ...], blocks: list[ResultBlock]) -> None:
+    """One shape's grasps through the kernels the sections need: one more block of results (or an
+    exception, and no block)."""
+    w, gx, b, length, s = stack.arrays()
+    _, n_q, n_c = w.shape
+    want = set(sections) if sections else set(FAST_SECTIONS)
+    need_fc = bool(want & {"form_closure", "closure"})
+    need_sfc = bool(want & {"strong_force_closure", "closure"})
+    need_closure = need_fc and need_sfc
+    block = ResultBlock(stack.all_index(), n_q, n_c, tuple(sections), bk.MOTION_STATUS_NAMES)
+    if need_fc:
+        block.form_closure, block.measure = bk.form_closure_batch(w, length_scale=length)
+    if need_sfc:
+        block.strong_force_closure, block.objective = bk.strong_force_closure_batch(w, gx, length_scale=length)
+    if "motion" in want or need_closure:  # (closure: "none" without equilibrium)
+        motion = bk.predict_motion_batch(w, gx, b, length_scale=length)
+        block.status = motion.status
+        block.q_dot = np.einsum("bji,bj->bi", s, motion.object_velocity)  # twists about the reference point
+        block.forces, block.maintained = motion.contact_forces, motion.maintained
+        for k in np.flatnonzero(motion.status == bk.INDETERMINATE).tolist():
+            # the tie-break (least norm about the reference point, or least kinetic energy)
+            ref = predict_motion(stack.grasp(k))
+            block.q_dot[k], block.forces[k] = ref.object_velocity, ref.contact_forces
+            block.maintained[k] = [m == "maintained" for m in ref.contact_modes or ()]
+        if need_closure:  # does some c >= 0 balance g_ext? (13) bounded; where (3') is infeasible, the hand at rest
+            balanced = (motion.status == bk.FIRST_ORDER_STABLE) | (motion.status == bk.INDETERMINATE)
+            infeasible = np.flatnonzero(motion.status == bk.INFEASIBLE_MOTION)
+            if infeasible.size:
+                again = bk.predict_motion_batch(w[infeasible], gx[infeasible], np.zeros((infeasible.size, n_c)),
+                                                length_scale=length[infeasible])
+                balanced[infeasible] = (again.status == bk.FIRST_ORDER_STABLE) | (again.status == bk.INDETERMINATE)
+            assert block.form_closure is not None and block.strong_force_closure is not None
+            block.closure = np.where(block.form_closure, 0, np.where(block.strong_force_closure, 1,
+                                                                       np.where(balanced, 2, 3)))
+    blocks.append(block)
