@@ -20,3 +20,15 @@ if [ ! -f "$stamp" ] || [ "$(cat "$stamp")" != "$want" ]; then
   .venv/bin/python -m pip install -q --disable-pip-version-check -e ".[$extras]"
   echo "$want" > "$stamp"
 fi
+# test set-ups only: the exact-mode tests (tests/exact) compare with cddlib's GMP rational LP,
+# pycddlib, which builds against Debian's libcdd-dev and libgmp-dev; optional (those tests skip
+# without it) and kept out of the package's dependencies
+if [ "$extras" = "test" ] && ! .venv/bin/python -c "import cdd.gmp" >/dev/null 2>&1; then
+  if command -v apt-get >/dev/null 2>&1 && ! dpkg -s libcdd-dev libgmp-dev >/dev/null 2>&1; then
+    SUDO=""
+    if [ "$(id -u)" -ne 0 ] && command -v sudo >/dev/null 2>&1; then SUDO="sudo"; fi
+    { $SUDO apt-get update -qq && $SUDO apt-get install -y -qq libcdd-dev libgmp-dev; } >/dev/null 2>&1 || true
+  fi
+  .venv/bin/python -m pip install -q --disable-pip-version-check pycddlib >/dev/null 2>&1 \
+    || echo "setup: pycddlib not installed; the cddlib comparisons of tests/exact will be skipped" >&2
+fi
