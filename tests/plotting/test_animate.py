@@ -1,4 +1,5 @@
-"""write_gif: frame count, subsampling, per-frame object vertices, the duck-typed scene, bad arguments."""
+"""write_gif: frame count and size, subsampling, per-frame object vertices, the trail and the ICR, one force
+scale with gravity, the predicted fall of an unstable run, the duck-typed scene, bad arguments."""
 
 from __future__ import annotations
 
@@ -62,7 +63,14 @@ def test_every_step_is_a_frame_with_the_right_vertices(tmp_path: Path) -> None:
     for k, verts in enumerate(data.object_vertices):
         np.testing.assert_allclose(verts, SQUARE.world_vertices(result.steps[k].object_pose))
     n_frames, size = gif_frames(out)
-    assert n_frames == 5 and size == (400, 400)  # 5 in x 80 dpi
+    assert n_frames == 5 and size == (1000, 800) == data.frame_size  # 10 x 8 in at 100 dpi: large enough to read
+    # the trail of the reference point (the pose's origin), and the ICR of each step's twist
+    np.testing.assert_allclose(data.trail, [pose_at(k)[:2] for k in range(5)])
+    for k, icr in enumerate(data.icrs[:4]):
+        np.testing.assert_allclose(icr, pose_at(k)[:2] + np.array([-0.2, 0.5]) / 0.3)
+    assert data.icrs[4] is None  # the unstable step has no velocity
+    assert data.n_fall_frames == 0 and data.fall_twist is None  # the scene has no mass: no fall, no gravity
+    assert data.gravity_vector is None
 
 
 def test_force_scale_uses_the_largest_force_drawn(tmp_path: Path) -> None:
@@ -80,7 +88,7 @@ def test_long_runs_are_subsampled(tmp_path: Path) -> None:
     for i, verts in zip(data.step_indices, data.object_vertices, strict=True):
         np.testing.assert_allclose(verts, SQUARE.world_vertices(pose_at(i)))
     n_frames, size = gif_frames(out)
-    assert n_frames == 7 and size == (200, 200)
+    assert n_frames == 7 and size == (400, 320)
 
 
 def test_scene_forms_and_result_scene(tmp_path: Path) -> None:
@@ -102,6 +110,8 @@ def test_bad_arguments(tmp_path: Path) -> None:
         write_gif(make_result(2), scene, tmp_path / "x.gif", fps=0)
     with pytest.raises(GraspInputError, match=r"^max_frames:"):
         write_gif(make_result(2), scene, tmp_path / "x.gif", max_frames=0)
+    with pytest.raises(GraspInputError, match=r"^fall_frames:"):
+        write_gif(make_result(2), scene, tmp_path / "x.gif", fall_frames=-1)
     with pytest.raises(GraspInputError, match=r"^result:"):
         write_gif(SimulationResult((), "error", "nothing"), scene, tmp_path / "x.gif")
     with pytest.raises(GraspInputError, match=r"^scene:"):
@@ -125,3 +135,50 @@ def test_moving_palm_from_scene_palm_at(tmp_path: Path) -> None:
     assert calls == [s.time for s in result.steps]
     # the picture's extent follows the palm down to y = -0.3 - 0.2 (its thickness)
     assert data.limits[2] < -0.5
+
+
+def test_gravity_on_the_force_scale(tmp_path: Path) -> None:
+    scene = SimpleNamespace(polygon=SQUARE, hand=HAND, mass=0.5, gravity=np.array([0.0, -9.81]))
+    data = write_gif(make_result(5), scene, tmp_path / "g.gif", dpi=20, fall_frames=0)
+    weight = 0.5 * 9.81  # larger than every contact force drawn (at most 4)
+    assert data.force_scale == pytest.approx(data.arrow_length / weight)
+    np.testing.assert_allclose(data.gravity_vector, data.force_scale * np.array([0.0, -weight]))
+
+
+def test_an_unstable_run_shows_its_fall(tmp_path: Path) -> None:
+    from quasigrasp.files.scene_file import scene_from_dict
+    from quasigrasp.simulation.simulate import simulate
+
+    box = {"vertices": [[-0.5, 0], [0.5, 0], [0.5, 1], [-0.5, 1]], "mass": 1.0}
+    tilted = {"object": box, "gravity": [-3.0, -9.0], "hand": {"palm": {"segment": [[-3, 0], [3, 0]]}},
+              "trajectory": [{"time": 0, "joint_angles": []}, {"time": 1, "joint_angles": []}]}
+    scene = scene_from_dict(tilted)
+    result = simulate(scene)
+    assert result.outcome == "unstable" and len(result.steps) == 1
+    out = tmp_path / "fall.gif"
+    data = write_gif(result, scene, out, dpi=30, fall_frames=6)
+    assert data.n_fall_frames == 6 and data.n_frames == 7 and gif_frames(out)[0] == 7
+    # the box slides left along the palm (gravity's tangential part), without turning: a translation along -x
+    t = data.fall_twist
+    assert t[0] < 0 and abs(t[1]) < 1e-9 and abs(t[2]) < 1e-9
+    xs = data.trail[:, 0]
+    assert np.all(np.diff(xs) < 0) and np.allclose(data.trail[:, 1], 0.0, atol=1e-9)
+    moved = float(np.linalg.norm(data.trail[-1] - data.trail[0]))
+    assert moved == pytest.approx(0.5 * np.sqrt(2.0), rel=1e-6)  # half the box's size (its diagonal)
+    np.testing.assert_allclose(data.object_vertices[-1] - data.object_vertices[0],
+                               np.tile(data.trail[-1] - data.trail[0], (4, 1)), atol=1e-12)
+    none = write_gif(result, scene, tmp_path / "none.gif", dpi=20, fall_frames=0)
+    assert none.n_fall_frames == 0 and none.n_frames == 1
+
+
+def test_a_lost_object_falls_along_gravity(tmp_path: Path) -> None:
+    r = make_result(3)
+    lost = SimulationResult(r.steps, "lost", "no contact is left")
+    scene = SimpleNamespace(polygon=SQUARE, hand=None, mass=1.0, gravity=np.array([0.0, -9.81]))
+    data = write_gif(lost, scene, tmp_path / "lost.gif", dpi=20, fall_frames=4)
+    np.testing.assert_allclose(data.fall_twist, [0.0, -1.0, 0.0])
+    assert data.n_fall_frames == 4 and data.n_frames == 7
+    drops = np.diff(data.trail[2:, 1])
+    np.testing.assert_allclose(drops, drops[0])
+    assert np.all(drops < 0.0)
+    np.testing.assert_allclose(data.trail[2:, 0], data.trail[2, 0])

@@ -33,7 +33,7 @@ def test_plot_writes_png_and_says_so(fig5_file: str, tmp_path: Path, capsys: pyt
     # Fig. 5: at rest (least-kinetic-energy q_dot = 0), free to turn about the normals' intersection (0, 1)
     assert out == f"wrote {out_png}: status indeterminate; at rest; free-direction ICR (0, 1)\n"
     with Image.open(out_png) as im:
-        assert im.format == "PNG" and im.size == (256, 240)  # the 6.4 x 6 in figure at 40 dpi
+        assert im.format == "PNG" and 200 < im.size[0] < 600 and 100 < im.size[1] < 400  # cropped, at 40 dpi
 
 
 def test_plot_unstable_reports_icr(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
@@ -75,3 +75,20 @@ def test_bad_output_suffix_names_the_option(fig5_file: str, tmp_path: Path,
 def test_missing_output_option_is_a_usage_error(fig5_file: str, capsys: pytest.CaptureFixture[str]) -> None:
     code, _, err = run(["plot", fig5_file], capsys)
     assert code == 2 and err == "quasigrasp: error: Missing option '-o' / '--output'. (see 'quasigrasp plot --help')\n"
+
+
+def test_matrix_form_grasp_is_one_line_exit_2(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    path = tmp_path / "m.json"
+    path.write_text(json.dumps({"wrench_matrix": [[0, 0, 1], [1, 1, 0], [-1, 0, 1.75]], "external_wrench": [0, -1, 0]}))
+    code, out, err = run(["plot", str(path), "-o", str(tmp_path / "m.png")], capsys)
+    assert code == 2 and out == ""
+    assert err == ("quasigrasp: error: grasp: nothing to draw: the grasp is given in matrix form "
+                   "(W_n without contact points)\n")
+    assert not (tmp_path / "m.png").exists()
+
+
+def test_plot_a_grasp_with_an_object(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    example = Path(__file__).resolve().parents[2] / "examples" / "pentagon_with_object.json"
+    code, out, err = run(["plot", str(example), "-o", str(tmp_path / "p.png"), "--dpi", "40"], capsys)
+    assert code == 0, err
+    assert out == f"wrote {tmp_path / 'p.png'}: status first_order_stable; ICR (0.4, 0.53)\n"

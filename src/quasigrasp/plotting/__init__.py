@@ -4,12 +4,15 @@ Nothing here is imported by ``import quasigrasp``: matplotlib is loaded only whe
 names below is first used (``quasigrasp.plotting.plot_grasp`` etc.), so the command line
 keeps its start-up time.
 
-* :func:`plot_grasp` / :func:`save_grasp_plot` (:mod:`quasigrasp.plotting.grasp_plot`):
-  contacts, force-scaled normals, centre of mass and gravity, and the predicted motion (ICR
-  and velocity field planar; linear velocity and screw axis spatial). They return a
-  :class:`PlotData` with the numbers drawn.
+* :func:`plot_grasp` / :func:`save_grasp_plot` (:mod:`quasigrasp.plotting.grasp_plot`): the
+  object (or the contacts' hull, labelled so), the hand, the numbered contacts, their normals,
+  the contact forces and the load on one force scale, and the predicted motion (ICR with its
+  sense and velocity field planar; linear velocity and screw axis spatial), the free directions
+  and the fall of an unstable grasp; status, closure and d in the title. They return a
+  :class:`PlotData` with the numbers drawn; a grasp in matrix form has nothing to draw.
 * :func:`write_gif` (:mod:`quasigrasp.plotting.animate`): a GIF of a
-  :class:`~quasigrasp.simulation.result.SimulationResult`; returns an :class:`AnimationData`.
+  :class:`~quasigrasp.simulation.result.SimulationResult` (with the trail, the ICR and, after an
+  unstable run, its predicted fall); returns an :class:`AnimationData`.
 """
 
 from __future__ import annotations

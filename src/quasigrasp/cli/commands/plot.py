@@ -2,9 +2,12 @@
 
 Loads the grasp file, runs :func:`~quasigrasp.predict_motion` (unless ``--no-motion``) and
 writes the picture of :func:`quasigrasp.plotting.plot_grasp` (PNG, SVG or PDF by the suffix
-of ``-o``). Prints one line: what was written, the status and the ICR (or the translation
-direction). Bad input is a :class:`~quasigrasp.validation.GraspInputError` naming the field
-(``-o`` for the output path), which the CLI prints as one line with exit status 2.
+of ``-o``): the object (or the contacts' hull), the hand, the numbered contacts, forces and load
+on one scale, the motion, the closure and d in the title. Prints one line: what was written, the
+status and the ICR (or the translation direction). Bad input is a
+:class:`~quasigrasp.validation.GraspInputError` naming the field (``-o`` for the output path;
+``grasp`` for a grasp in matrix form, which has nothing to draw), which the CLI prints as one
+line with exit status 2.
 """
 
 from __future__ import annotations
@@ -28,7 +31,8 @@ def describe(data: object, path: str) -> str:
     status = getattr(data, "status", None)
     parts = [f"wrote {path}: status {status if status else 'not predicted (--no-motion)'}"]
     if status is not None:
-        kind = "falling motion " if getattr(data, "twist_kind", None) == "unstable_twist" else ""
+        kind = "falling motion " if getattr(data, "twist_kind", None) in ("unstable_twist", "falling_acceleration") \
+            else ""
         if getattr(data, "dimension", 2) == 3:
             twist = getattr(data, "twist", None)
             if twist is not None:
@@ -63,13 +67,13 @@ def describe(data: object, path: str) -> str:
 @click.option("--force", is_flag=True, help="Overwrite an existing output file (or replace a symbolic link itself).")
 def plot(grasp_file: str, output: str, no_motion: bool, title: str | None, dpi: int, engine: str,
          force: bool) -> None:
-    """Draw the grasp in GRASP: contacts, force-scaled normals, gravity and the predicted motion."""
+    """Draw the grasp in GRASP: object, hand, contacts, forces and gravity on one scale, the predicted motion."""
     from ...atomic import check_output_target
-    from ...plotting.grasp_plot import check_image_path, save_grasp_plot
+    from ...plotting.grasp_plot import check_drawable, check_image_path, save_grasp_plot
 
     check_image_path(output, "-o")  # before the (slower) analysis
     check_output_target(output, "-o", force)
-    grasp = load_grasp(grasp_file)
+    grasp = check_drawable(load_grasp(grasp_file))  # a matrix-form grasp has nothing to draw
     motion = None
     if not no_motion:
         from ...motion import predict_motion
