@@ -39,6 +39,7 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -212,9 +213,11 @@ class StudyResult(Record):
         object.__setattr__(self, "fraction_indeterminate", fraction)
 
 
-def run_study(n_objects: int = 100, n_steps: int = 30, seed: int = 0, max_tilt: float = 0.25) -> StudyResult:
+def run_study(n_objects: int = 100, n_steps: int = 30, seed: int = 0, max_tilt: float = 0.25,
+              progress: Callable[[int], None] | None = None) -> StudyResult:
     """Simulate ``n_objects`` random scenes (:func:`random_scene`) of ``n_steps`` steps each;
-    ``max_tilt`` bounds the tilt of gravity from the palm normal (0: a level palm, as in Fig. 4)."""
+    ``max_tilt`` bounds the tilt of gravity from the palm normal (0: a level palm, as in Fig. 4).
+    ``progress``, if given, is called with the number of scenes done after each one."""
     if isinstance(max_tilt, bool) or not isinstance(max_tilt, int | float) or not 0.0 <= max_tilt <= 1.0:
         raise GraspInputError("max_tilt", f"must be a number in [0, 1] (radians), got {max_tilt!r}")
     for name, value, low in (("n_objects", n_objects, 1), ("n_steps", n_steps, 1), ("seed", seed, 0)):
@@ -226,7 +229,7 @@ def run_study(n_objects: int = 100, n_steps: int = 30, seed: int = 0, max_tilt: 
     outcomes: dict[str, int] = {}
     resolutions: dict[str, int] = {}
     total = indeterminate = resolved = few = runs_ind = 0
-    for _ in range(int(n_objects)):
+    for done in range(1, int(n_objects) + 1):
         scene = random_scene(rng, int(n_steps), max_tilt=float(max_tilt))
         result = simulate(scene)
         outcomes[result.outcome] = outcomes.get(result.outcome, 0) + 1
@@ -240,6 +243,8 @@ def run_study(n_objects: int = 100, n_steps: int = 30, seed: int = 0, max_tilt: 
             if s.resolution is not None:
                 resolutions[s.resolution] = resolutions.get(s.resolution, 0) + 1
                 few += len(s.contact_bodies) < 3
+        if progress is not None:
+            progress(done)
     draw = DRAW.replace("U(-0.25, 0.25) rad", f"U(-{max_tilt:g}, {max_tilt:g}) rad" if max_tilt else "0 rad (level)")
     return StudyResult(int(n_objects), int(n_steps), int(seed), draw, float(max_tilt), total, status, outcomes,
                        indeterminate, resolved, resolutions, few, runs_ind, time.perf_counter() - start)

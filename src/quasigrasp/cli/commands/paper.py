@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 
 import click
 
@@ -15,7 +16,7 @@ from ...reproduction.paper import figure_five, figure_four, table_one, table_two
 from ...reproduction.study import study_summary
 from ...tolerances import DISPLAY_TOLERANCES
 
-__all__ = ["paper", "paper_report"]
+__all__ = ["paper", "paper_parts", "paper_report"]
 
 
 def _table_one_text() -> str:
@@ -71,18 +72,31 @@ def _situation(title: str, grasp_text: str, grasp, higher_order: bool = False) -
     return table([title, grasp_text], rows)
 
 
-def paper_report(quick: bool = True) -> str:
-    """Everything ``quasigrasp paper`` prints."""
-    parts = [_table_one_text(), _table_two_text()]
-    parts.append(_situation("Fig. 4: box on a palm perpendicular to gravity", "finger pushes left at 0.1",
-                            figure_four(), higher_order=True))
-    parts.append(_situation("Fig. 5: V with the centre of gravity below the normals' intersection",
-                            "COG at (0, 0.5), normals meet at (0, 1)", figure_five(0.0), higher_order=True))
-    parts.append(_situation("Fig. 5 variant: centre of gravity beside the intersection",
-                            "COG at (0.2, 0.5)", figure_five(0.2)))
-    parts.append(experiment_summary(quick=quick))
-    parts.append(study_summary(quick=quick))
-    return "\n\n".join(parts)
+def paper_parts(quick: bool = True) -> list[tuple[str, Callable[[], str]]]:
+    """The sections of ``quasigrasp paper``, each as (what it is, a function computing its text)."""
+    return [
+        ("Table I", _table_one_text),
+        ("Table II", _table_two_text),
+        ("Fig. 4", lambda: _situation("Fig. 4: box on a palm perpendicular to gravity", "finger pushes left at 0.1",
+                                      figure_four(), higher_order=True)),
+        ("Fig. 5", lambda: _situation("Fig. 5: V with the centre of gravity below the normals' intersection",
+                                      "COG at (0, 0.5), normals meet at (0, 1)", figure_five(0.0),
+                                      higher_order=True)),
+        ("Fig. 5 variant", lambda: _situation("Fig. 5 variant: centre of gravity beside the intersection",
+                                              "COG at (0.2, 0.5)", figure_five(0.2))),
+        ("timing experiment", lambda: experiment_summary(quick=quick)),
+        ("simulation study", lambda: study_summary(quick=quick)),
+    ]
+
+
+def paper_report(quick: bool = True, progress: Callable[[str], None] | None = None) -> str:
+    """Everything ``quasigrasp paper`` prints; ``progress`` is told each section as it starts."""
+    texts = []
+    for label, compute in paper_parts(quick):
+        if progress is not None:
+            progress(label)
+        texts.append(compute())
+    return "\n\n".join(texts)
 
 
 @click.command("paper")
@@ -90,4 +104,8 @@ def paper_report(quick: bool = True) -> str:
 def paper(full: bool) -> None:
     """Reproduce Table I, Table II, Figs. 4-5, the timing experiment and the simulation study,
     each beside the paper's printed values."""
-    click.echo(paper_report(quick=not full))
+    from ..progress import progress_bar, stage_callback
+
+    with progress_bar(len(paper_parts()), "paper", "section") as bar:
+        text = paper_report(quick=not full, progress=stage_callback(bar))
+    click.echo(text)

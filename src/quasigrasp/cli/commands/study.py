@@ -32,8 +32,10 @@ def study(n_objects: int, n_steps: int, seed: int, as_json: bool, quick: bool, m
     """Manipulate random convex polygons with a palm and two fingers and count how often the
     grasps met are first-order indeterminate (the paper: about 5%)."""
     from ...reproduction.study import format_study, run_study
+    from ..progress import progress_bar
 
     if quick:
         n_objects, n_steps = 8, 20
-    result = run_study(n_objects, n_steps, seed, max_tilt=max_tilt)
+    with progress_bar(n_objects, "study", "polygon") as bar:
+        result = run_study(n_objects, n_steps, seed, max_tilt=max_tilt, progress=lambda done: bar.update(done - bar.n))
     click.echo(json.dumps(result.to_dict()) if as_json else format_study(result))
