@@ -41,6 +41,8 @@ __all__ = ["Grasp", "Gravity", "NormalizedGrasp", "as_grasp", "null_space", "num
 
 FloatArray = NDArray[np.float64]
 
+_ROUNDOFF = DEFAULT_TOLERANCES.roundoff  # clean_roundoff's rule, also in the fast path of Grasp.planar
+
 
 def numerical_rank(matrix: FloatArray, rtol: float = DEFAULT_TOLERANCES.rank) -> int:
     """Rank by SVD, singular values below ``rtol * sigma_max`` counting as zero
@@ -76,7 +78,7 @@ def wrench_shift(d: FloatArray) -> FloatArray:
     return s
 
 
-def clean_roundoff(values: FloatArray, magnitudes: FloatArray, rtol: float = 1e-12) -> FloatArray:
+def clean_roundoff(values: FloatArray, magnitudes: FloatArray, rtol: float = _ROUNDOFF) -> FloatArray:
     """``values`` with entries below ``rtol`` times their ``magnitudes`` set to exactly 0.
 
     A hand velocity tangent to the surface has a normal component that is pure roundoff
@@ -147,7 +149,8 @@ class Gravity:
                 object.__setattr__(self, "inertia", as_positive_number(self.inertia, "gravity.inertia"))
             else:
                 inertia = as_matrix(self.inertia, "gravity.inertia", 3, 3)
-                if not np.allclose(inertia, inertia.T, rtol=1e-9, atol=1e-12 * np.abs(inertia).max()):
+                if not np.allclose(inertia, inertia.T, rtol=DEFAULT_TOLERANCES.symmetry,
+                                   atol=DEFAULT_TOLERANCES.roundoff * np.abs(inertia).max()):
                     raise GraspInputError("gravity.inertia", "must be symmetric")
                 if np.linalg.eigvalsh(inertia).min() <= 0:
                     raise GraspInputError("gravity.inertia", "must be positive definite")
@@ -251,6 +254,12 @@ class Grasp:
     normal_jacobian: FloatArray | None = None
     joint_velocity: FloatArray | None = None
     tolerances: Tolerances = field(default=DEFAULT_TOLERANCES, compare=False)
+    #: Coulomb friction coefficients, one per contact (None: frictionless, the paper's model);
+    #: read by :mod:`quasigrasp.friction` only, every frictionless analysis ignores them
+    mu: FloatArray | None = None
+    #: the object's shape (a :class:`quasigrasp.geometry.shape.GraspObject`, from a grasp file's
+    #: ``object`` section), or None; drawn by :mod:`quasigrasp.plotting`, ignored by the analyses
+    object: Any = field(default=None, compare=False)
 
     def __post_init__(self) -> None:
         if not isinstance(self.tolerances, Tolerances):
@@ -272,6 +281,8 @@ class Grasp:
         for name, value in (("wrench_matrix", w), ("external_wrench", g), ("hand_normal_velocity", b)):
             value.setflags(write=False)
             object.__setattr__(self, name, value)
+        if self.mu is not None:
+            object.__setattr__(self, "mu", _friction_coefficients(self.mu, n_c, self.points is not None))
 
     # ------------------------------------------------------------------ constructors
     @classmethod
@@ -317,7 +328,7 @@ class Grasp:
                     or (hand_velocity is not None and hand_normal_velocity is not None)
                     or tuple(fields) != ("wrench_matrix", "external_wrench", "hand_normal_velocity", "points",
                                          "normals", "hand_velocity", "gravity", "reference_point", "hand",
-                                         "normal_jacobian", "joint_velocity", "tolerances")):
+                                         "normal_jacobian", "joint_velocity", "tolerances", "mu", "object")):
                 raise validation.NotPlain  # (a new field: the dataclass constructor knows it)
             tolerances = fields["tolerances"].default
             hand = normal_jacobian = joint_velocity = None
@@ -365,7 +376,7 @@ class Grasp:
                         nf += (ux, uy)
                         wt += (ux + 0.0, uy + 0.0, (px - rx) * uy - (py - ry) * ux + 0.0)
                         bn = ux * hx + uy * hy
-                        bs.append(0.0 if abs(bn) <= 1e-12 * sqrt(hx * hx + hy * hy) else bn)
+                        bs.append(0.0 if abs(bn) <= _ROUNDOFF * sqrt(hx * hx + hy * hy) else bn)
                     b = np.array(bs)
                 nrm = np.array(nf).reshape(n, 2)
                 w = np.array(wt).reshape(n, 3).T
@@ -389,7 +400,7 @@ class Grasp:
                         b = prod[:, 0] + prod[:, 1]
                     else:  # einsum sums three as (p0 + p2) + p1 (SIMD): keep it
                         b = np.einsum("ij,ij->i", nrm, hv)
-                    b[np.abs(b) <= 1e-12 * speeds[0]] = 0.0  # clean_roundoff(b, |hv|), bit for bit
+                    b[np.abs(b) <= _ROUNDOFF * speeds[0]] = 0.0  # clean_roundoff(b, |hv|), bit for bit
             if ref is None:
                 ref = np.zeros(dim)
             if gravity is None:
@@ -413,7 +424,7 @@ class Grasp:
                 "wrench_matrix": w, "external_wrench": g, "hand_normal_velocity": b, "points": a[0],
                 "normals": nrm, "hand_velocity": hv, "gravity": gravity, "reference_point": ref,
                 "hand": hand, "normal_jacobian": normal_jacobian, "joint_velocity": joint_velocity,
-                "tolerances": tolerances,
+                "tolerances": tolerances, "mu": None, "object": None,
             })
             return grasp
         # the checking path
@@ -456,7 +467,9 @@ class Grasp:
         """A planar grasp (n_q = 3) from contact points and inward normals.
 
         Keywords: ``external_wrench`` (fx, fy, mz) or ``gravity``; ``hand_velocity`` (one
-        2-vector per contact) or ``hand_normal_velocity``; ``reference_point``.
+        2-vector per contact) or ``hand_normal_velocity``; ``reference_point``; ``mu``, the
+        Coulomb friction coefficient (a number for every contact, or one per contact; default
+        none: frictionless), used by :mod:`quasigrasp.friction`.
 
         >>> g = Grasp.planar([[0, 0]], [[0, 1]], gravity=Gravity(1.0, [0, 0.5], [0, -10]))
         >>> g.external_wrench
@@ -586,6 +599,8 @@ class Grasp:
             "normal_jacobian": self.normal_jacobian,
             "joint_velocity": self.joint_velocity,
             "tolerances": self.tolerances,
+            "mu": self.mu,
+            "object": self.object,
         }
         data.update(changes)
         return Grasp(**data)
@@ -608,7 +623,24 @@ class Grasp:
             hand_velocity=pick(self.hand_velocity),
             normal_jacobian=nj,
             hand=None,
+            mu=pick(self.mu),
         )
+
+
+def _friction_coefficients(value: Any, n_c: int, has_points: bool) -> FloatArray:
+    """``mu`` as n_c finite numbers >= 0 (a number is every contact's), read-only."""
+    if np.ndim(value) == 0:
+        mu = np.full(n_c, validation.as_number(value.item() if isinstance(value, np.ndarray) else value, "mu"))
+    else:
+        mu = as_vector(value, "mu", length=n_c)
+    bad = np.flatnonzero(mu < 0)
+    if bad.size:
+        raise GraspInputError(f"mu[{bad[0]}]" if np.ndim(value) else "mu", f"must be >= 0, got {mu[bad[0]]:g}")
+    if not has_points and np.any(mu > 0):
+        raise GraspInputError("mu", "friction needs contact points and normals (Grasp.planar or Grasp.spatial)")
+    mu = mu + 0.0
+    mu.setflags(write=False)
+    return mu
 
 
 _DICT_FORM: list[tuple[Any, Any]] = []

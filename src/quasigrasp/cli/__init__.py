@@ -29,6 +29,8 @@ COMMANDS: dict[str, tuple[str, str, str]] = {
     "plot": ("quasigrasp.cli.commands.plot", "plot", "Draw a grasp: contacts, forces, predicted motion."),
     "simulate": ("quasigrasp.cli.commands.simulate", "simulate", "Quasi-static manipulation along a joint trajectory."),
     "study": ("quasigrasp.cli.commands.study", "study", "The paper's simulation study on random polygons."),
+    "examples": ("quasigrasp.cli.commands.examples", "examples_command",
+                 "List the packaged example files (inputs: example:NAME)."),
 }
 
 

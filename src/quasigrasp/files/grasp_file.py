@@ -8,7 +8,7 @@ Contact form::
                                             #   "acceleration", "inertia" (optional)}
      "reference_point": [x, y]}             # optional, default the origin
 
-Hand form (issue 3): instead of ``hand_velocity`` every contact may carry its hand point
+Hand form: instead of ``hand_velocity`` every contact may carry its hand point
 Jacobian ``"jacobian"`` (d x n_theta, the velocity of the hand's material point at the
 contact per unit joint velocity), with a top-level ``"joint_velocity"`` (n_theta): then
 row i of J_n is ``n_i^T J_i`` and ``J_n theta_dot`` is the right-hand side of (3).
@@ -18,6 +18,14 @@ Matrix form (the paper's examples)::
     {"wrench_matrix": [[...], ...], "external_wrench": [...], "hand_normal_velocity": [...]}
 
 Optional everywhere: ``"name"`` and ``"description"`` (strings, ignored by the analyses).
+Contact form: ``"object"``, the object's shape - its fingertip contacts, surface checks and mass
+properties are :mod:`.object_section`'s.
+Any number may be written as a decimal string, ``"0.1"`` or ``"1/3"``: exact mode takes it
+literally (1/10, 1/3), the floating-point analyses as the nearest float.
+
+Friction (contact form only): a contact may carry ``"mu"``, its Coulomb friction coefficient
+(a number >= 0), and a top-level ``"mu"`` sets every contact that carries none; without any, the
+grasp is frictionless (the paper's model). Only :mod:`quasigrasp.friction` reads it.
 
 >>> d = {"dimension": 2, "contacts": [{"point": [0, 0], "normal": [0, 1]}],
 ...      "external_wrench": [0, -1, 0]}
@@ -39,16 +47,17 @@ from typing import Any
 import numpy as np
 
 from ..atomic import write_atomic
+from ..exact.data import NumberStringError, attach_exact_input, split_decimal_strings
 from ..grasp import Grasp, Gravity, clean_roundoff, register_dict_form
-from ..validation import GraspInputError, as_matrix, as_vector, check_keys, clip
+from ..validation import GraspInputError, as_matrix, as_number, as_vector, check_keys, clip
 from .json_input import parse_json, read_text
 
 __all__ = ["grasp_from_dict", "grasp_to_dict", "load_grasp", "read_grasp_data", "save_grasp"]
 
 _CONTACT_FORM = {"dimension", "contacts", "external_wrench", "gravity", "reference_point",
-                 "joint_velocity", "hand", "name", "description"}
+                 "joint_velocity", "hand", "name", "description", "mu", "object"}
 _MATRIX_FORM = {"wrench_matrix", "external_wrench", "hand_normal_velocity", "name", "description"}
-_CONTACT_KEYS = {"point", "normal", "hand_velocity", "jacobian", "finger", "link"}
+_CONTACT_KEYS = {"point", "normal", "hand_velocity", "jacobian", "finger", "link", "mu"}
 _GRAVITY_KEYS = {"mass", "center_of_mass", "acceleration", "inertia"}
 
 
@@ -66,12 +75,31 @@ def _check_text(data: Mapping[str, Any], key: str) -> None:
 
 def grasp_from_dict(data: Any) -> Grasp:
     """A :class:`~quasigrasp.grasp.Grasp` from the file's dictionary; bad input raises
-    :class:`~quasigrasp.validation.GraspInputError` naming the field."""
+    :class:`~quasigrasp.validation.GraspInputError` naming the field.
+
+    Numbers may also be decimal strings ("0.1", "1/3", "2.5e-3"): converted to the nearest float
+    here, and kept exact for exact mode (:func:`quasigrasp.exact.data.split_decimal_strings`; a
+    file without them is read as before, at no cost)."""
+    try:
+        return _grasp_from_dict(data)
+    except GraspInputError:
+        try:
+            split = split_decimal_strings(data)
+        except NumberStringError as exc:
+            raise GraspInputError(exc.field, exc.problem) from None
+        if split is None:
+            raise
+    return attach_exact_input(_grasp_from_dict(split[0]), split[1])
+
+
+def _grasp_from_dict(data: Any) -> Grasp:
     if not isinstance(data, Mapping):
         raise GraspInputError("grasp", f"expected a JSON object, got {type(data).__name__}")
     for key in ("name", "description"):
         _check_text(data, key)
     if "wrench_matrix" in data:
+        if "mu" in data:
+            raise GraspInputError("mu", "friction needs the contact form (points and normals), not wrench_matrix")
         check_keys(data, "", _MATRIX_FORM, {"wrench_matrix", "external_wrench"})
         w = as_matrix(data["wrench_matrix"], "wrench_matrix")
         if w.shape[0] not in (3, 6):
@@ -87,14 +115,22 @@ def grasp_from_dict(data: Any) -> Grasp:
     dim = data["dimension"]
     if type(dim) is not int or dim not in (2, 3):
         raise GraspInputError("dimension", f"expected 2 (planar) or 3 (spatial), got {clip(repr(dim))}")
+    shape = None
+    if "object" in data:  # the object's shape: fingertips become contacts, its mass gravity's (.object_section)
+        from .object_section import apply_object_section
+
+        data, shape = apply_object_section(data, dim)
     contacts = data["contacts"]
     if not isinstance(contacts, list):
         raise GraspInputError("contacts", "expected a list of contacts")
     if not contacts:
         raise GraspInputError("contacts", "at least one contact is required")
     points, normals, hand_v, jacobians = [], [], [], []
+    default_mu = _friction_coefficient(data["mu"], "mu") if "mu" in data else None
+    mus: list[float | None] = []
     for i, c in enumerate(contacts):
         check_keys(c, f"contacts[{i}]", _CONTACT_KEYS, {"point", "normal"})
+        mus.append(_friction_coefficient(c["mu"], f"contacts[{i}].mu") if "mu" in c else default_mu)
         points.append(as_vector(c["point"], f"contacts[{i}].point", length=dim))
         n = as_vector(c["normal"], f"contacts[{i}].normal", length=dim)
         if not np.any(n):
@@ -157,8 +193,19 @@ def grasp_from_dict(data: Any) -> Grasp:
             raise GraspInputError("joint_velocity", "needs a jacobian on every contact")
         if any(hv is not None and np.any(hv) for hv in hand_v):
             kwargs["hand_velocity"] = np.array(hand_v)
+    if any(m is not None for m in mus):
+        kwargs["mu"] = np.array([0.0 if m is None else m for m in mus])
+    if shape is not None:
+        kwargs["object"] = shape
     factory = Grasp.planar if dim == 2 else Grasp.spatial
     return factory(pts, nrm, **kwargs)
+
+
+def _friction_coefficient(value: Any, field: str) -> float:
+    x = as_number(value, field)
+    if x < 0:
+        raise GraspInputError(field, f"must be >= 0, got {x:g}")
+    return x
 
 
 def grasp_to_dict(grasp: Grasp) -> dict[str, Any]:
@@ -201,6 +248,16 @@ def grasp_to_dict(grasp: Grasp) -> dict[str, Any]:
         out["external_wrench"] = grasp.external_wrench.tolist()
     if grasp.reference_point is not None and np.any(grasp.reference_point):
         out["reference_point"] = grasp.reference_point.tolist()
+    if grasp.mu is not None and np.any(grasp.mu):
+        if np.all(grasp.mu == grasp.mu[0]):
+            out["mu"] = float(grasp.mu[0])
+        else:
+            for c, m in zip(out["contacts"], grasp.mu.tolist(), strict=True):
+                c["mu"] = m
+    if grasp.object is not None:
+        from .object_section import object_to_dict
+
+        out["object"] = object_to_dict(grasp.object)
     return out
 
 
@@ -234,7 +291,11 @@ def load_grasp(path: str | Path) -> Grasp:
     >>> save_grasp(g, f); load_grasp(f).wrench_matrix.shape
     (3, 1)
     """
-    return grasp_from_dict(read_grasp_data(path))
+    from .examples import resolve_input
+    from .object_section import relative_to
+
+    with relative_to(resolve_input(path).parent):  # an object's mesh file is named relative to the grasp file
+        return grasp_from_dict(read_grasp_data(path))
 
 
 def save_grasp(grasp: Grasp, path: str | Path, force: bool = False) -> None:

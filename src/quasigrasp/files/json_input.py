@@ -50,6 +50,7 @@ from typing import Any
 
 from ..atomic import file_kind
 from ..validation import GraspInputError, clip
+from .examples import resolve_input
 
 __all__ = ["MAX_INPUT_BYTES", "decode_utf8", "parse_json", "read_bytes", "read_text"]
 
@@ -77,8 +78,8 @@ def _cannot_read(p: Path, field: str, exc: OSError) -> GraspInputError:
 def read_bytes(path: str | Path, field: str = "file") -> bytes:
     """The bytes of the regular file at ``path``; a missing, unreadable or special file (FIFO,
     device, directory: checked before opening) or one above MAX_INPUT_BYTES raises
-    GraspInputError(field)."""
-    p = Path(path)
+    GraspInputError(field). ``example:NAME`` reads the packaged example NAME (:mod:`.examples`)."""
+    p = resolve_input(path, field)
     try:
         _check_regular(p, os.stat(p), field)
         # O_NONBLOCK: should a FIFO take the file's place after the check, opening it does not hang

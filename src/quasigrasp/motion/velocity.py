@@ -21,17 +21,25 @@ is nonempty). The answer therefore does not depend on the order of the contacts.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field
+from fractions import Fraction
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
 
 from ..core import motion as core
 from ..core.jit import interpreted, resolve_engine, run_core
+from ..exact.certificates import MotionCertificate
+from ..exact.hint import near, with_hint
 from ..grasp import Grasp, NormalizedGrasp, as_grasp
 from ..lp import LinearProgram
 from ..results import MotionStatus, Result, json_meta
 from ..validation import GraspInputError
+
+if TYPE_CHECKING:
+    from .falling import FallingMotion
 
 __all__ = ["MotionResult", "MotionStatus", "predict_motion", "velocity_formulation_lp"]
 
@@ -57,7 +65,9 @@ class MotionResult(Result):
     ``active_contacts_independent`` Corollary 5.3's premise. ``unstable_twist`` (unstable) a
     kinematically feasible twist that lowers the potential energy; ``crushing_intensities``
     (infeasible) c >= 0 with W_n c = 0 and (J_n theta_dot)^T c > 0, the Farkas certificate of
-    infeasibility.
+    infeasibility. ``falling_acceleration`` (unstable, with inertia and the hand at rest) the
+    start of the fall by Gauss's principle (:mod:`quasigrasp.motion.falling`): the initial twist
+    acceleration, the contacts that stay and break, the forces.
     """
 
     status: MotionStatus
@@ -76,8 +86,20 @@ class MotionResult(Result):
     active_contacts_independent: bool | None = None
     unstable_twist: FloatArray | None = None
     crushing_intensities: FloatArray | None = None
+    falling_acceleration: FallingMotion | None = None
     lp_velocity: FloatArray | None = field(default=None, repr=False, metadata=json_meta(json=False))
     message: str = ""
+    #: floating point: the status was decided within tolerance of a boundary (an indeterminate
+    #: velocity always is: Theorem 5's degeneracy holds only exactly); run with exact=True
+    borderline: bool = False
+    #: exact=True: the status decided in exact arithmetic, ``exact_velocity``/``exact_forces`` an
+    #: optimal pair as Fractions (the float fields are their floats; an indeterminate velocity is
+    #: the LP's vertex, not the tie-break's choice) and ``exact_certificate`` the
+    #: :class:`~quasigrasp.exact.certificates.MotionCertificate`
+    exact: bool = False
+    exact_velocity: tuple[Fraction, ...] | None = None
+    exact_forces: tuple[Fraction, ...] | None = None
+    exact_certificate: MotionCertificate | None = None
 
     @property
     def stable(self) -> bool | None:
@@ -87,6 +109,13 @@ class MotionResult(Result):
         if self.status is MotionStatus.UNSTABLE:
             return False
         return None
+
+
+def _falling(grasp: Grasp) -> FallingMotion | None:
+    """The falling motion of an unstable grasp, where it applies (inertia known, hand at rest)."""
+    from .falling import falling_applies, falling_motion
+
+    return falling_motion(grasp) if falling_applies(grasp) is None else None
 
 
 def velocity_formulation_lp(w: FloatArray, g: FloatArray, b: FloatArray) -> LinearProgram:
@@ -134,11 +163,12 @@ def run_core_motion(grasp: Grasp, ng: NormalizedGrasp, r_factor: FloatArray, eng
     info = np.empty(core.INFO_SIZE, dtype=np.int64)
     status = run_core(core.motion_single, engine, ng.wrench_matrix, ng.external_wrench, ng.hand_normal_velocity,
                       r_factor, grasp.tolerances.as_array(), extras, tie_break_lp, ng.twist_map, ng.velocity_scale,
-                      ng.force_scale, *_physical(grasp, ng), fout, bout, info)
+                      ng.force_scale, *_physical(grasp, ng), fout, bout, info, trouble=(core.NUMERICAL_TROUBLE,))
     return int(status), fout, bout, info
 
 
-def predict_motion(grasp: Grasp, engine: str = "auto", tie_break: str = "auto") -> MotionResult:
+def predict_motion(grasp: Grasp, engine: str = "auto", tie_break: str = "auto", *, exact: bool = False
+                   ) -> MotionResult:
     """Object velocity, contact forces, contact modes and stability (eq 13, 3', 15, 5, 6).
 
     A thin layer over :func:`quasigrasp.core.motion.motion_one`. ``engine``: "auto" (the compiled
@@ -162,7 +192,18 @@ def predict_motion(grasp: Grasp, engine: str = "auto", tie_break: str = "auto") 
     >>> m = predict_motion(push)
     >>> m.status.value, m.object_velocity.round(9).tolist(), m.contact_modes
     ('first_order_stable', [0.1, 0.0, 0.0], ('maintained', 'maintained', 'maintained'))
+
+    ``exact=True`` decides the status in exact rational arithmetic on the grasp's numbers
+    (:mod:`quasigrasp.exact`), with a certificate (``exact_certificate``) that
+    :func:`quasigrasp.check_certificate` verifies; the floor above is then indeterminate for
+    certain (``exact_certificate.free_direction`` slides it sideways).
     """
+    grasp = as_grasp(grasp)
+    floating = _with_borderline(grasp, _predict_float(grasp, engine, tie_break))
+    return _exact_predict_motion(grasp, engine, floating) if exact else floating
+
+
+def _predict_float(grasp: Grasp, engine: str, tie_break: str) -> MotionResult:
     if tie_break not in ("auto", "kinetic_energy", "norm", "lp"):
         raise GraspInputError("tie_break", f"expected auto, kinetic_energy, norm or lp, got {tie_break!r}")
     engine = resolve_engine(engine)
@@ -186,6 +227,7 @@ def predict_motion(grasp: Grasp, engine: str = "auto", tie_break: str = "auto") 
         return MotionResult(
             MotionStatus.UNSTABLE, None, None, None,
             unstable_twist=fout[tail: tail + n_q] if info[core.INFO_CERTIFICATE] else None,
+            falling_acceleration=_falling(grasp),
             message="the velocity formulation is unbounded (no equilibrium): unstable (Theorem 4)",
         )
     unique = code == core.FIRST_ORDER_STABLE
@@ -217,3 +259,89 @@ def predict_motion(grasp: Grasp, engine: str = "auto", tie_break: str = "auto") 
         message="" if unique else "first-order indeterminate velocity (Theorem 5): "
         "stability needs higher-order information",
     )
+
+
+def _with_borderline(grasp: Grasp, result: MotionResult) -> MotionResult:
+    """``result`` marked borderline when its status was decided within tolerance of a boundary:
+    an indeterminate velocity (always), a first-order stable one whose smallest active force
+    (normalised) is within :data:`quasigrasp.exact.hint.BORDERLINE_FACTOR` tolerances of 0, an
+    unstable or infeasible one without a certificate above tolerance."""
+    status = result.status
+    if status is MotionStatus.INDETERMINATE:
+        borderline = True
+    elif status is MotionStatus.FIRST_ORDER_STABLE:
+        forces = result.contact_forces
+        borderline = False
+        if forces is not None and result.active_contacts:
+            scale = grasp.normalized().force_scale
+            smallest = min(abs(float(forces[i])) for i in result.active_contacts) / scale
+            borderline = near(smallest, grasp.tolerances.positive)
+    elif status is MotionStatus.UNSTABLE:
+        borderline = result.unstable_twist is None
+    else:
+        borderline = result.crushing_intensities is None
+    if not borderline:
+        return result
+    return dataclasses.replace(result, borderline=True, message=with_hint(result.message, True))
+
+
+def _floats(values: tuple[Fraction, ...] | list[Fraction]) -> FloatArray:
+    return np.array([float(v) for v in values], dtype=np.float64) + 0.0
+
+
+def _unit(values: tuple[Fraction, ...] | list[Fraction]) -> FloatArray:
+    v = _floats(values)
+    norm = float(np.linalg.norm(v))
+    return v / norm if norm > 0 else v
+
+
+def _exact_predict_motion(grasp: Grasp, engine: str, floating: MotionResult) -> MotionResult:
+    """:func:`predict_motion` with ``exact=True`` (:func:`quasigrasp.exact.motion.exact_motion`)."""
+    from ..exact.data import exact_problem
+    from ..exact.motion import exact_motion
+
+    p = exact_problem(grasp)
+    ex = exact_motion(p, resolve_engine(engine))
+    status = MotionStatus(ex.status)
+    base = floating if floating.status is status else MotionResult(status, None, None, None)
+    differs = "" if floating.status is status else (
+        f"; the floating-point answer, deciding by tolerances, is {floating.status.value}")
+    reset = {"velocity_tie_break": None, "power": None, "hand_power": None, "power_residual": None,
+             "active_contacts": (), "tight_contacts": (), "free_directions": None, "free_dimension": None,
+             "corollary_5_2": None, "active_contacts_independent": None, "unstable_twist": None,
+             "crushing_intensities": None, "lp_velocity": None, "borderline": False, "exact": True,
+             "exact_certificate": ex.certificate}
+    if status is MotionStatus.INFEASIBLE:
+        assert ex.crushing is not None
+        return dataclasses.replace(base, object_velocity=None, contact_forces=None, contact_modes=None, **{
+            **reset, "crushing_intensities": _floats(ex.crushing),
+            "message": "the hand's motion violates (3'): it would crush the object (exact)" + differs})
+    if status is MotionStatus.UNSTABLE:
+        assert ex.falling_twist is not None
+        return dataclasses.replace(base, object_velocity=None, contact_forces=None, contact_modes=None, **{
+            **reset, "unstable_twist": _unit(ex.falling_twist),
+            "message": "the velocity formulation is unbounded (no equilibrium): unstable (Theorem 4, exact)" + differs})
+    assert ex.velocity is not None and ex.intensities is not None
+    q, c = ex.velocity, ex.intensities
+    g, b = p.g, p.b
+    unique = status is MotionStatus.FIRST_ORDER_STABLE
+    free = [list(v) for v in ex.free_directions] if not unique else []
+    tight = set(ex.tight)
+    active_w = [[row[j] for j in ex.active] for row in p.W]
+    from ..exact.rational import rank
+
+    independent = (rank(active_w) if ex.active else 0) == len(ex.active)
+    cor52 = all(sum((gi * vi for gi, vi in zip(g, v, strict=True)), Fraction(0)) == 0 for v in ex.free_directions)
+    power = -sum((gi * qi for gi, qi in zip(g, q, strict=True)), Fraction(0))
+    hand = sum((bi * ci for bi, ci in zip(b, c, strict=True)), Fraction(0))
+    message = "" if unique else ("first-order indeterminate velocity (Theorem 5, exact): stability needs "
+                                 "higher-order information; object_velocity is an optimal vertex of (13)")
+    return dataclasses.replace(base, object_velocity=_floats(q), contact_forces=_floats(c), contact_modes=tuple(
+        "maintained" if i in tight else "breaking" for i in range(p.n_c)), **{
+        **reset, "velocity_tie_break": "unique" if unique else "lp", "power": float(power),
+        "hand_power": float(hand), "power_residual": float(abs(power - hand)), "active_contacts": ex.active,
+        "tight_contacts": ex.tight,
+        "free_directions": np.column_stack([_unit(v) for v in free]) if free else None,
+        "free_dimension": len(free), "corollary_5_2": cor52, "active_contacts_independent": independent,
+        "lp_velocity": _floats(q), "exact_velocity": q, "exact_forces": c,
+        "message": (message + differs).lstrip("; ")})
