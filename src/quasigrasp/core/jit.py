@@ -354,14 +354,15 @@ def resolve_engine(engine: object) -> str:
 TROUBLE = (3, 4, 9)
 
 
-def run_core(func: Any, engine: str, *args: Any) -> Any:
+def run_core(func: Any, engine: str, *args: Any, trouble: tuple[int, ...] = TROUBLE) -> Any:
     """``func(*args)`` of the core on ``engine`` (as :func:`resolve_engine` gives it: "fast" or
     "highs"); its result is a status code or a tuple that starts with one. After numerical
-    trouble of the compiled engine the same call runs interpreted, on HiGHS (the outputs it
-    writes are overwritten)."""
+    trouble of the compiled engine (a status in ``trouble``: by default the simplex's codes; the
+    motion core passes only its own 9, since its 3 is an answer, infeasible) the same call runs
+    interpreted, on HiGHS (the outputs it writes are overwritten)."""
     if engine == "fast":
         result = func(*args)
         status = result[0] if isinstance(result, tuple) else result
-        if status not in TROUBLE:
+        if status not in trouble:
             return result
     return interpreted(func)(*args)

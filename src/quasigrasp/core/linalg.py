@@ -174,7 +174,7 @@ def max_abs(a: FloatArray) -> float:
     the batch kernels' input check in one pass (numpy's ``isfinite``, ``abs`` and ``max`` take
     three, and a tenth of a batch's time).
 
-    >>> interpreted(max_abs)(np.array([1.0, -3.0])), bool(np.isnan(max_abs_numpy(np.array([np.inf]))))
+    >>> float(interpreted(max_abs)(np.array([1.0, -3.0]))), bool(np.isnan(max_abs_numpy(np.array([np.inf]))))
     (3.0, True)
     """
     big = 0.0
@@ -187,7 +187,7 @@ def max_abs(a: FloatArray) -> float:
     return big
 
 
-@jit(inline=True)
+@jit
 def transposed(a: FloatArray) -> FloatArray:
     """A C-contiguous copy of ``a^T``."""
     m, n = a.shape

@@ -81,7 +81,7 @@ def workspace(m_max: int, n_max: int) -> tuple[Any, ...]:
     return simplex_workspace(m_max, n_max, N_SPARE * (m_max + n_max))
 
 
-@jit(inline=True)
+@jit
 def spare(ws: tuple[Any, ...], k: int) -> np.ndarray:
     """Spare buffer ``k`` (``WS_C`` .. ``WS_Z``) of a :func:`workspace`, ``m_max + n_max`` long
     (longer than the LP: the simplex reads only its first n or m entries)."""

@@ -251,7 +251,7 @@ def cannot_crush(b: FloatArray, tol_pos: float) -> bool:
     return s <= tol_pos
 
 
-@jit(inline=True)
+@jit
 def rows_of(w: FloatArray, mask: BoolArray) -> FloatArray:
     """``W[:, mask]^T``: the contacts' wrenches in ``mask`` as rows."""
     n_q, n_c = w.shape
@@ -269,7 +269,7 @@ def rows_of(w: FloatArray, mask: BoolArray) -> FloatArray:
     return out
 
 
-@jit(inline=True)
+@jit
 def entries_of(v: FloatArray, mask: BoolArray) -> FloatArray:
     """``v[mask]``."""
     k = 0
@@ -651,7 +651,7 @@ def motion_single(w: FloatArray, g: FloatArray, b: FloatArray, r_factor: FloatAr
                            g_phys, b_phys, workspace(n_q + 1 + n_c, 2 * n_c + 1 + n_q), fout, bout, info)
 
 
-@jit(inline=True)
+@jit
 def record_scratch(n_q: int, n_c: int) -> tuple[Any, ...]:
     """Scratch arrays of :func:`motion_record`, allocated once per batch chunk."""
     return (np.empty((n_q, n_c)), np.empty(n_q), np.empty(n_c), np.empty(n_q), np.empty((n_q, n_q)),
@@ -659,7 +659,7 @@ def record_scratch(n_q: int, n_c: int) -> tuple[Any, ...]:
             np.empty(INFO_SIZE, dtype=np.int64), np.empty(n_q + n_c))
 
 
-@jit(inline=True)
+@jit
 def motion_record(w: FloatArray, g: FloatArray, b: FloatArray, length: float, chol: FloatArray, tols: FloatArray,
                   ws: tuple[Any, ...], scratch: tuple[Any, ...], q_dot: FloatArray, q_lp: FloatArray,
                   forces: FloatArray, maintained: BoolArray) -> tuple[int, float]:

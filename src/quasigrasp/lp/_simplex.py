@@ -232,6 +232,28 @@ def _accurate(iw: np.ndarray, fw: np.ndarray, n: int, m: int) -> bool:
 
 
 @jit(inline=True)
+def _ratio(v: float, lo: float, up: float, dlt: float, phase1: bool, slack: float, clip: bool) -> tuple[float, bool]:
+    """The step at which a basic variable at ``v``, changing at rate ``dlt`` per unit step of the
+    entering one, reaches the bound it moves to: ``(step, the bound is the upper one)``, ``inf``
+    when it never does. In phase 1 a variable outside its bounds moves to the bound it violates
+    (it may become feasible, not cross it). ``slack`` relaxes the bound (Harris's first pass; 0
+    for the exact ratio); ``clip``: a feasible variable's distance is at least 0."""
+    if phase1 and v < lo - TOL_PRIMAL:
+        return ((lo - v + slack) / dlt, False) if dlt > 0.0 else (np.inf, False)
+    if phase1 and v > up + TOL_PRIMAL:
+        return ((v - up + slack) / -dlt, True) if dlt < 0.0 else (np.inf, False)
+    if dlt < 0.0:
+        if lo == -np.inf:
+            return np.inf, False
+        d = v - lo + slack
+        return (max(d, 0.0) if clip else d) / -dlt, False
+    if up == np.inf:
+        return np.inf, False
+    d = up - v + slack
+    return (max(d, 0.0) if clip else d) / dlt, True
+
+
+@jit(inline=True)
 def _core(
     c: np.ndarray, A: np.ndarray, rl: np.ndarray, ru: np.ndarray, cl: np.ndarray,
     cu: np.ndarray, x_out: np.ndarray, y_out: np.ndarray, z_out: np.ndarray,
@@ -390,22 +412,7 @@ def _core(
                 if abs(dlt) <= TOL_PIVOT:
                     continue
                 j = iw[o_head + r]
-                v = fw[o_val + j]
-                ratio = np.inf
-                hit_up = False
-                if phase1 and v < fw[o_lo + j] - TOL_PRIMAL:
-                    if dlt > 0.0:
-                        ratio = (fw[o_lo + j] - v) / dlt
-                elif phase1 and v > fw[o_up + j] + TOL_PRIMAL:
-                    if dlt < 0.0:
-                        ratio = (v - fw[o_up + j]) / -dlt
-                        hit_up = True
-                elif dlt < 0.0:
-                    if fw[o_lo + j] > -np.inf:
-                        ratio = max(v - fw[o_lo + j], 0.0) / -dlt
-                elif fw[o_up + j] < np.inf:
-                    ratio = max(fw[o_up + j] - v, 0.0) / dlt
-                    hit_up = True
+                ratio, hit_up = _ratio(fw[o_val + j], fw[o_lo + j], fw[o_up + j], dlt, phase1, 0.0, True)
                 if ratio == np.inf:
                     continue
                 eps = TOL_ACCURATE * (1.0 + ratio)
@@ -427,26 +434,9 @@ def _core(
                 if abs(dlt) <= TOL_PIVOT:
                     continue
                 j = iw[o_head + r]
-                v = fw[o_val + j]
-                if phase1 and v < fw[o_lo + j] - TOL_PRIMAL:
-                    if dlt > 0.0:
-                        t = (fw[o_lo + j] - v + TOL_HARRIS) / dlt
-                        if t < tmax:
-                            tmax = t
-                elif phase1 and v > fw[o_up + j] + TOL_PRIMAL:
-                    if dlt < 0.0:
-                        t = (v - fw[o_up + j] + TOL_HARRIS) / -dlt
-                        if t < tmax:
-                            tmax = t
-                elif dlt < 0.0:
-                    if fw[o_lo + j] > -np.inf:
-                        t = (v - fw[o_lo + j] + TOL_HARRIS) / -dlt
-                        if t < tmax:
-                            tmax = t
-                elif fw[o_up + j] < np.inf:
-                    t = (fw[o_up + j] - v + TOL_HARRIS) / dlt
-                    if t < tmax:
-                        tmax = t
+                t, _ = _ratio(fw[o_val + j], fw[o_lo + j], fw[o_up + j], dlt, phase1, TOL_HARRIS, False)
+                if t < tmax:
+                    tmax = t
             if rng <= tmax:
                 step = rng  # bound flip (also covers rng == inf == tmax: unbounded)
             else:
@@ -458,22 +448,7 @@ def _core(
                     if adl <= TOL_PIVOT:
                         continue
                     j = iw[o_head + r]
-                    v = fw[o_val + j]
-                    ratio = np.inf
-                    hit_up = False
-                    if phase1 and v < fw[o_lo + j] - TOL_PRIMAL:
-                        if dlt > 0.0:
-                            ratio = (fw[o_lo + j] - v) / dlt
-                    elif phase1 and v > fw[o_up + j] + TOL_PRIMAL:
-                        if dlt < 0.0:
-                            ratio = (v - fw[o_up + j]) / -dlt
-                            hit_up = True
-                    elif dlt < 0.0:
-                        if fw[o_lo + j] > -np.inf:
-                            ratio = (v - fw[o_lo + j]) / -dlt
-                    elif fw[o_up + j] < np.inf:
-                        ratio = (fw[o_up + j] - v) / dlt
-                        hit_up = True
+                    ratio, hit_up = _ratio(fw[o_val + j], fw[o_lo + j], fw[o_up + j], dlt, phase1, 0.0, False)
                     if ratio <= tmax and adl > bestpiv:
                         bestpiv = adl
                         leave = r
