@@ -203,7 +203,7 @@ BAD = {
     "mass 0": (_gravity_planar(mass=0), "gravity.mass"),
     "mass negative": (_gravity_planar(mass=-2.5), "gravity.mass"),
     "mass boolean": (_gravity_planar(mass=True), "gravity.mass"),
-    "mass string": (_gravity_planar(mass="1"), "gravity.mass"),
+    "mass not a number": (_gravity_planar(mass="heavy"), "gravity.mass"),
     "gravity missing mass": ({**_gravity_planar(), "gravity": {
         "center_of_mass": [0, 0], "acceleration": [0, -1]}}, "gravity.mass"),
     "center_of_mass of length 3": (_gravity_planar(center_of_mass=[0, 0, 0]),
@@ -224,7 +224,7 @@ BAD = {
     "matrix external_wrench length": (_with(MATRIX, external_wrench=[0, 1]), "external_wrench"),
     "matrix hand_normal_velocity length": (_with(MATRIX, hand_normal_velocity=[0]),
                                            "hand_normal_velocity"),
-    "string in point": (_contact(0, point=["0", 0]), "contacts[0].point"),
+    "word in point": (_contact(0, point=["zero", 0]), "contacts[0].point"),
     "string as point": (_contact(0, point="0 0"), "contacts[0].point"),
     "booleans as point": (_contact(0, point=[True, False]), "contacts[0].point"),
     "boolean in wrench_matrix": ({"wrench_matrix": [[True], [False], [False]],

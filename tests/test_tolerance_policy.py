@@ -40,10 +40,6 @@ ALLOWED: dict[tuple[str, str, str], str] = {
 
 #: literals that are tolerances, in files whose owner has not moved them yet -> the policy field to use
 PENDING: dict[tuple[str, str, str], str] = {
-    ("batch_kernels.py", "1e-9", "np.allclose(m, np.swapaxes(m, 1, 2), rtol=1e-9"):
-        "DEFAULT_TOLERANCES.symmetry (as Gravity's inertia check in grasp.py)",
-    ("batch_kernels.py", "1e-12", "atol=1e-12 * float(np.abs(m).max(initial=0.0))"):
-        "DEFAULT_TOLERANCES.roundoff (as Gravity's inertia check in grasp.py)",
     ("closure/form.py", "1e-9", 'engine: str = "auto", rtol: float = 1e-9'):
         "DEFAULT_TOLERANCES.rank (the function compares rtol with it already)",
     ("closure/strong_force.py", "1e-9", 'engine: str = "auto", tol: float = 1e-9'):

@@ -136,7 +136,7 @@ ANALYZE_BAD = [
     ("point_3", _with(contacts=[{"point": [0, 0, 0], "normal": [0, 1]}]), "contacts[0].point"),
     ("both_loads", _with(gravity={"mass": 1, "center_of_mass": [0, 0], "acceleration": [0, -1]}),
      "external_wrench"),
-    ("grav_mass_str", {k: v for k, v in _with(gravity={"mass": "1", "center_of_mass": [0, 0],
+    ("grav_mass_str", {k: v for k, v in _with(gravity={"mass": "one", "center_of_mass": [0, 0],
                                                        "acceleration": [0, -1]}).items() if k != "external_wrench"},
      "gravity.mass"),
     ("grav_inertia_neg", {k: v for k, v in _with(gravity={"mass": 1, "center_of_mass": [0, 0], "acceleration": [0, -1],
@@ -414,7 +414,7 @@ def _batch_results(out):
 
 GOOD_LINE = json.dumps(GOOD)
 UNKNOWN_X = ("x: unknown key (allowed: contacts, description, dimension, external_wrench, gravity, hand, "
-             "joint_velocity, name, reference_point)")
+             "joint_velocity, mu, name, object, reference_point)")
 
 
 @pytest.mark.parametrize("fast", [False, True])
