@@ -16,17 +16,21 @@ that the contacts do not prevent (Theorem 1, relations (19)–(20)).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from fractions import Fraction
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..core import closure as core
 from ..core.jit import interpreted, resolve_engine, run_core
+from ..exact.certificates import FormClosureCertificate
+from ..exact.hint import BORDERLINE_FACTOR, near, with_hint
 from ..grasp import Grasp, as_grasp
 from ..lp import LinearProgram
 from ..results import ClosureStatus, Result
 from ..tolerances import DEFAULT_TOLERANCES, Tolerances
 from ..validation import GraspInputError, as_matrix, as_vector
+from .size import engine_for
 
 __all__ = ["FormClosureResult", "Normalization", "form_closure", "unprevented_twist"]
 
@@ -68,7 +72,11 @@ class FormClosureResult(Result):
     closure); ``lp_measure`` the LP's optimum as solved (positive for rank-deficient grasps
     that the LP alone would pass); ``null_intensities`` the optimal c_{n,null};
     ``certificate`` an unprevented twist when there is no form closure (None otherwise);
-    ``message`` why.
+    ``message`` why. ``borderline`` (floating point): the answer is within tolerance of the
+    boundary (d or the unprevented twist's margin near the tolerance, or a rank decided by it):
+    run with ``exact=True``. With ``exact=True``: ``exact_measure`` is d as a Fraction (the float
+    fields are the floats of the exact values) and ``exact_certificate`` the
+    :class:`~quasigrasp.exact.certificates.FormClosureCertificate`.
     """
 
     status: ClosureStatus
@@ -80,6 +88,10 @@ class FormClosureResult(Result):
     full_rank: bool
     certificate: FloatArray | None
     message: str
+    borderline: bool = False
+    exact: bool = False
+    exact_measure: Fraction | None = None
+    exact_certificate: FormClosureCertificate | None = None
 
 
 def form_closure_lp(w: FloatArray, normalization: Normalization | None = None) -> LinearProgram:
@@ -120,12 +132,18 @@ def form_closure(
     grasp: Grasp,
     normalization: tuple[ArrayLike, ArrayLike] | Normalization | None = None,
     engine: str = "auto",
+    *,
+    exact: bool = False,
 ) -> FormClosureResult:
     """The form-closure test and measure d of eq (25)–(28).
 
     ``normalization`` is the paper's (28) as ``(A, h)`` with ``A c >= h``; by default the
     box ``-1 <= c <= 1`` ("a cube with edges of length 2"), which reproduces Table I. A thin
     layer over :func:`quasigrasp.core.closure.form_closure_box` (the batch kernels run the same).
+
+    ``exact=True`` decides it in exact rational arithmetic on the grasp's numbers as given
+    (:mod:`quasigrasp.exact`): ``exact_measure`` is d as a Fraction and ``exact_certificate``
+    a certificate that :func:`quasigrasp.check_certificate` verifies.
 
     >>> import math
     >>> a = 1.2
@@ -135,12 +153,17 @@ def form_closure(
     (True, 0.298)
     """
     grasp = as_grasp(grasp)
-    engine = resolve_engine(engine)
+    engine = engine_for(engine, grasp.n_c)
+    normalization = Normalization.coerce(normalization, grasp.n_c)
+    floating = _float_form_closure(grasp, normalization, engine)
+    return _exact_form_closure(grasp, normalization, engine, floating) if exact else floating
+
+
+def _float_form_closure(grasp: Grasp, normalization: Normalization | None, engine: str) -> FormClosureResult:
     tol = grasp.tolerances
     ng = grasp.normalized()
     w = ng.wrench_matrix
     n_q, n_c = w.shape
-    normalization = Normalization.coerce(normalization, n_c)
     tols = tol.as_array()
     c_null = np.zeros(n_c)
     if normalization is None:
@@ -169,9 +192,20 @@ def form_closure(
         if z is None:  # d within tolerance of 0 on both sides: the grasp is on the boundary
             certificate = None
             reason += " (on the boundary: no unprevented twist above tolerance either)"
+            borderline = True
         else:
             phys = ng.twist_direction_to_physical(z)
             certificate = phys / np.linalg.norm(phys)
+            # W^T z >= 0 (= 0 when rank-deficient) holds up to roundoff on a sound certificate;
+            # an entry above roundoff but within tolerance of 0 (of either sign) is a knife edge
+            # (a rank deficiency forced by n_c < n_q is no edge)
+            entries = np.abs(w.T @ z)
+            edge = (entries > tol.twist_roundoff) & (entries <= BORDERLINE_FACTOR * tol.rank)
+            borderline = bool(edge.any()) and (full_rank or n_c >= n_q)
+        if full_rank and tol.twist_roundoff < d <= BORDERLINE_FACTOR * tol.positive:
+            borderline = True  # a positive measure below the tolerance
+    if closed:
+        borderline = near(d, tol.positive)
     return FormClosureResult(
         status=ClosureStatus.CLOSED if closed else ClosureStatus.OPEN,
         form_closure=bool(closed),
@@ -181,5 +215,49 @@ def form_closure(
         rank=rank,
         full_rank=bool(full_rank),
         certificate=certificate,
+        message=with_hint(reason, borderline),
+        borderline=borderline,
+    )
+
+
+def _exact_form_closure(grasp: Grasp, normalization: Normalization | None, engine: str,
+                        floating: FormClosureResult) -> FormClosureResult:
+    """:func:`form_closure` with ``exact=True`` (:func:`quasigrasp.exact.closure.exact_form_closure`)."""
+    from ..exact.closure import exact_form_closure
+    from ..exact.data import exact_problem
+
+    problem = exact_problem(grasp)
+    n_q = problem.n_q
+    norm = None if normalization is None else ([[Fraction(v) for v in row] for row in normalization.A.tolist()],
+                                               [Fraction(v) for v in normalization.h.tolist()])
+    try:
+        ex = exact_form_closure(problem, norm, engine)
+    except ValueError:
+        raise GraspInputError("normalization", "(A, h) does not bound the LP (28)") from None
+    if ex.closed:
+        reason = "the contacts admit strictly positive null-space intensities and W_n has full rank (exact)"
+    elif ex.rank < n_q:
+        reason = f"W_n has rank {ex.rank} < n_q = {n_q} (exact): the contacts cannot resist every wrench"
+    else:
+        reason = "no strictly positive intensities in the null space of W_n (d = 0 exactly)"
+    if floating.form_closure != ex.closed:
+        reason += f"; the floating-point test, deciding by tolerances, says {floating.status.value}"
+    twist = None
+    if ex.twist is not None:
+        z = np.array([float(v) for v in ex.twist])
+        twist = z / np.linalg.norm(z)
+    measure = ex.lp_measure if ex.closed else Fraction(0)
+    return FormClosureResult(
+        status=ClosureStatus.CLOSED if ex.closed else ClosureStatus.OPEN,
+        form_closure=ex.closed,
+        measure=float(measure),
+        lp_measure=float(ex.lp_measure),
+        null_intensities=np.array([float(v) for v in ex.intensities]) + 0.0,
+        rank=ex.rank,
+        full_rank=ex.rank == n_q,
+        certificate=twist,
         message=reason,
+        exact=True,
+        exact_measure=measure,
+        exact_certificate=ex.certificate,
     )

@@ -22,17 +22,22 @@ with the slack d on S only: ``max d  s.t.  W c = 0, c_i >= d (i in S), c >= 0, b
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from fractions import Fraction
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..core import closure as core
 from ..core.jit import resolve_engine, run_core
+from ..exact.certificates import StrongForceClosureCertificate
+from ..exact.hint import near, with_hint
 from ..grasp import Grasp, as_grasp
 from ..lp import LinearProgram, LPStatus, solve
 from ..results import ClosureStatus, Result, json_meta
 from ..validation import GraspInputError
+from . import size
 from .form import FormClosureResult, Normalization, form_closure
+from .size import engine_for
 
 __all__ = [
     "StrongForceClosureResult",
@@ -116,11 +121,23 @@ def two_stage_measure(
     """Stage 2 of the quantitative test: ``max d`` with ``c_i >= d`` on ``support`` only
     (:func:`quasigrasp.core.closure.two_stage_measure`)."""
     n_c = w.shape[1]
+    support = np.asarray(support, dtype=np.bool_)
+    if n_c > core.LARGE_N_C and support.any() and not (normalization is None and support.all()):
+        # a row c_i >= d per contact: sparse, to HiGHS (the dense core would hold n_c^2 entries)
+        from ._sparse import two_stage_sparse
+
+        st, d, c = two_stage_sparse(w, support, None if normalization is None else normalization.A,
+                                    None if normalization is None else normalization.h)
+        if st == 2:
+            raise GraspInputError("normalization", "(A, h) does not bound the LP (28)")
+        if st != 0:
+            raise RuntimeError(f"two-stage measure LP: status {st}")
+        return d, _clean(c)
     c = np.zeros(n_c)
     if normalization is None:
-        args = (w, np.asarray(support, dtype=np.bool_), np.zeros((0, n_c)), np.zeros(0), True, c)
+        args = (w, support, np.zeros((0, n_c)), np.zeros(0), True, c)
     else:
-        args = (w, np.asarray(support, dtype=np.bool_), normalization.A, normalization.h, False, c)
+        args = (w, support, normalization.A, normalization.h, False, c)
     st, d = run_core(core.two_stage_measure, resolve_engine(engine), *args)
     if st == 2:
         raise GraspInputError("normalization", "(A, h) does not bound the LP (28)")
@@ -140,7 +157,12 @@ class StrongForceClosureResult(Result):
     ``squeezable`` the contacts whose intensities can grow without bound;
     ``max_null_intensities`` the per-contact brute-force LP values; ``measure`` the two-stage
     quantitative measure (0 without squeezable contacts) and ``measure_intensities`` its c;
-    ``message`` why.
+    ``message`` why. ``borderline`` (floating point): a decision within tolerance of its
+    boundary (the form-closure one, a c_row entry near 0, a squeezable intensity near the
+    tolerance): run with ``exact=True``. With ``exact=True``: ``exact_objective`` is LP (37)'s
+    optimum as a Fraction (None when infeasible) and ``exact_certificate`` the
+    :class:`~quasigrasp.exact.certificates.StrongForceClosureCertificate`; the float fields are
+    the floats of the exact values.
     """
 
     status: ClosureStatus
@@ -157,6 +179,10 @@ class StrongForceClosureResult(Result):
     nullity: int
     form_closure: bool = field(metadata=json_meta(json=False))  # the form-closure section says it
     message: str = ""
+    borderline: bool = False
+    exact: bool = False
+    exact_objective: Fraction | None = None
+    exact_certificate: StrongForceClosureCertificate | None = None
 
 
 def strong_force_closure(
@@ -165,8 +191,13 @@ def strong_force_closure(
     engine: str = "auto",
     form: FormClosureResult | None = None,
     per_contact: bool = True,
+    *,
+    exact: bool = False,
 ) -> StrongForceClosureResult:
     """The strong-force-closure test (Theorem 3, LP (37)–(39)) and its two-stage measure.
+
+    ``exact=True`` decides it in exact rational arithmetic (:mod:`quasigrasp.exact`;
+    ``form``, if given, is recomputed exactly unless it is an exact result).
 
     Table II's square, a = 0.4 (gravity on contact 1):
 
@@ -176,12 +207,16 @@ def strong_force_closure(
     (True, 2.0, [0.0, 0.7, 0.3, 1.0])
     """
     grasp = as_grasp(grasp)
-    engine = resolve_engine(engine)
+    engine = engine_for(engine, grasp.n_c)
     tol = grasp.tolerances
     ng = grasp.normalized()
     w = ng.wrench_matrix
     n_c = w.shape[1]
     normalization = Normalization.coerce(normalization, n_c)
+    if exact:
+        if form is None or not form.exact:
+            form = form_closure(grasp, normalization, engine, exact=True)
+        return _exact_strong(grasp, normalization, engine, form, per_contact)
     if form is None:
         form = form_closure(grasp, normalization, engine)
     c_row_n = np.zeros(n_c)
@@ -212,7 +247,8 @@ def strong_force_closure(
         if lp_feasible and abs(objective) <= tol.positive:
             objective = 0.0
     measure, measure_c = two_stage_measure(w, squeeze, normalization, engine)
-    per = max_null_intensities(w, engine) if per_contact else None
+    per_skipped = per_contact and n_c > size.PER_CONTACT_LIMIT
+    per = max_null_intensities(w, engine) if per_contact and not per_skipped else None
 
     sfc = bool(flags[core.FLAG_STRONG])  # Theorem 3, decided by the core
     if flags[core.FLAG_FORM_CLOSURE]:
@@ -228,6 +264,14 @@ def strong_force_closure(
         reason = "contacts " + str(np.flatnonzero(squeeze).tolist()) + " can be squeezed without bound"
         if not lp_feasible:
             reason += " (the printed LP (37) is infeasible within the box (28) for this g_ext)"
+    if per_skipped:
+        reason += "; " + size.per_contact_note(n_c, "max_null_intensities")
+    borderline = form.borderline or any(near(v, tol.positive) for v in c_row_n.tolist())
+    if per is not None:
+        borderline = borderline or any(near(v, tol.positive) for v in per.tolist())
+    if nullity > n_c - ng.wrench_matrix.shape[0] and in_equilibrium:  # rank-deficient W: g_ext on a subspace
+        residual = ng.wrench_matrix @ c_row_n + ng.external_wrench
+        borderline = borderline or near(float(np.max(np.abs(residual))), max(tol.feasibility, tol.equilibrium))
     return StrongForceClosureResult(
         status=ClosureStatus.CLOSED if sfc else ClosureStatus.OPEN,
         strong_force_closure=sfc,
@@ -242,7 +286,67 @@ def strong_force_closure(
         measure_intensities=measure_c,
         nullity=nullity,
         form_closure=form.form_closure,
+        message=with_hint(reason, borderline),
+        borderline=borderline,
+    )
+
+
+def _floats(values: tuple[Fraction, ...] | list[Fraction]) -> FloatArray:
+    return np.array([float(v) for v in values], dtype=np.float64) + 0.0
+
+
+def _exact_strong(grasp: Grasp, normalization: Normalization | None, engine: str, form: FormClosureResult,
+                  per_contact: bool) -> StrongForceClosureResult:
+    """:func:`strong_force_closure` with ``exact=True``
+    (:func:`quasigrasp.exact.closure.exact_strong_force_closure`)."""
+    from ..exact.closure import ExactFormClosure, exact_strong_force_closure
+    from ..exact.data import exact_problem
+
+    problem = exact_problem(grasp)
+    cert = form.exact_certificate
+    assert cert is not None
+    ex_form = ExactFormClosure(cert.closed, cert.rank, cert.measure, (), cert.twist, cert)
+    norm = None if normalization is None else ([[Fraction(v) for v in row] for row in normalization.A.tolist()],
+                                               [Fraction(v) for v in normalization.h.tolist()])
+    try:
+        ex = exact_strong_force_closure(problem, ex_form, norm, per_contact, engine)
+    except ValueError:
+        raise GraspInputError("normalization", "(A, h) does not bound the LP (28)") from None
+    squeeze = np.array(ex.squeezable, dtype=np.bool_)
+    if form.form_closure:
+        reason = "the grasp has form closure (strong force closure excludes it)"
+    elif not ex.in_equilibrium:
+        reason = "no equilibrium: g_ext is not in the range of W_n (exact)"
+    elif not squeeze.any():
+        reason = "no nonnegative null vector of W_n: no intensity can grow without bound (exact)"
+    elif not ex.strong_force_closure:
+        reason = f"c_row is negative on contacts {list(ex.negative_unsqueezable)}, which cannot be squeezed (exact)"
+    else:
+        reason = "contacts " + str(np.flatnonzero(squeeze).tolist()) + " can be squeezed without bound (exact)"
+        if not ex.lp_feasible:
+            reason += " (the printed LP (37) is infeasible within the box (28) for this g_ext)"
+    floating = strong_force_closure(grasp, normalization, engine, per_contact=False)
+    if floating.strong_force_closure != ex.strong_force_closure:
+        reason += f"; the floating-point test, deciding by tolerances, says {floating.status.value}"
+    sfc = ex.strong_force_closure
+    return StrongForceClosureResult(
+        status=ClosureStatus.CLOSED if sfc else ClosureStatus.OPEN,
+        strong_force_closure=sfc,
+        objective=float(ex.objective) if ex.objective is not None else float("nan"),
+        null_intensities=None if ex.null_intensities is None else _floats(ex.null_intensities),
+        lp_feasible=ex.lp_feasible,
+        row_intensities=_floats(ex.row_intensities),
+        in_equilibrium=ex.in_equilibrium,
+        squeezable=squeeze,
+        max_null_intensities=None if ex.max_null_intensities is None else _floats(ex.max_null_intensities),
+        measure=float(ex.measure) if sfc or form.form_closure else 0.0,
+        measure_intensities=_floats(ex.measure_intensities),
+        nullity=problem.n_c - form.rank,
+        form_closure=form.form_closure,
         message=reason,
+        exact=True,
+        exact_objective=ex.objective,
+        exact_certificate=ex.certificate,
     )
 
 

@@ -20,11 +20,13 @@ from numpy.typing import NDArray
 
 from ..tolerances import DEFAULT_TOLERANCES, EQUILIBRIUM, FEASIBILITY, NO_LENGTH, PINV_CUTOFF, POSITIVE, RANK
 from .jit import interpreted, jit, prange
-from .linalg import lstsq_min_norm, null_space_basis, numerical_rank
+from .linalg import lstsq_min_norm, null_space_basis, numerical_rank, transposed
 from .lp import INFEASIBLE, OPTIMAL, UNBOUNDED, lp_solve, lp_solve_new, workspace
 from .scaling import scale_problem
 
 __all__ = [
+    "LARGE_N_C",
+    "closure_workspace",
     "form_closure_batch",
     "form_closure_box",
     "form_closure_record",
@@ -38,12 +40,99 @@ __all__ = [
     "strong_force_one",
     "strong_force_record",
     "strong_force_single",
+    "thin_qr",
     "unprevented_twist",
     "unprevented_twist_lp",
 ]
 
 FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]
+
+#: above this many contacts the closure core works on the n_q x n_q factor R of ``W^T = Q R``
+#: (:func:`thin_qr`) for ranks, ``W^+`` and left null spaces, and poses the certificate LP with
+#: n_q rows: no array of n_c x n_c (or n_c^2 entries) anywhere. At or below it the answers are
+#: those of the SVD of W itself, as always.
+LARGE_N_C = 256
+
+
+def thin_qr_numpy(a: FloatArray, q: FloatArray, r: FloatArray) -> None:
+    """:func:`thin_qr` by LAPACK (numpy's QR): what the interpreted core calls."""
+    qq, rr = np.linalg.qr(a, mode="reduced")
+    q[:, :] = qq
+    r[:, :] = rr
+
+
+@jit(library=thin_qr_numpy)
+def thin_qr(a: FloatArray, q: FloatArray, r: FloatArray) -> None:
+    """``a = q r`` for a tall ``a`` (m x k, m >= k): ``q`` (m x k) with orthonormal (or zero)
+    columns and ``r`` (k x k) upper triangular, by classical Gram-Schmidt with one
+    reorthogonalisation ("twice is enough"). The singular values of ``r`` are those of ``a``."""
+    m, k = a.shape
+    for i in range(k):
+        for j in range(k):
+            r[i, j] = 0.0
+    for j in range(k):
+        for t in range(m):
+            q[t, j] = a[t, j]
+        for _ in range(2):
+            for i in range(j):
+                s = 0.0
+                for t in range(m):
+                    s += q[t, i] * q[t, j]
+                r[i, j] += s
+                for t in range(m):
+                    q[t, j] -= s * q[t, i]
+        nrm = 0.0
+        for t in range(m):
+            nrm += q[t, j] ** 2
+        nrm = np.sqrt(nrm)
+        r[j, j] = nrm
+        for t in range(m):
+            q[t, j] = q[t, j] / nrm if nrm > 0.0 else 0.0
+
+
+@jit
+def wide_factor(w: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """``(Q, R)`` with ``W^T = Q R`` (:func:`thin_qr`): ``W = R^T Q^T``."""
+    n_q, n_c = w.shape
+    q = np.empty((n_c, n_q))
+    r = np.empty((n_q, n_q))
+    thin_qr(transposed(w), q, r)
+    return q, r
+
+
+@jit
+def closure_rank(w: FloatArray, rtol: float) -> int:
+    """:func:`numerical_rank` of W; above :data:`LARGE_N_C` contacts that of R (same singular values)."""
+    n_q, n_c = w.shape
+    if n_c <= LARGE_N_C or n_c <= n_q:
+        return numerical_rank(w, rtol)
+    return numerical_rank(wide_factor(w)[1], rtol)
+
+
+@jit
+def closure_min_norm(w: FloatArray, g: FloatArray, cutoff: float) -> FloatArray:
+    """``W^+ g`` (:func:`lstsq_min_norm`); above :data:`LARGE_N_C` contacts as ``Q (R^T)^+ g``
+    (``W^+ = Q (R^T)^+``, the same singular values cut off)."""
+    n_q, n_c = w.shape
+    if n_c <= LARGE_N_C or n_c <= n_q:
+        return lstsq_min_norm(w, g, cutoff)
+    q, r = wide_factor(w)
+    u = lstsq_min_norm(transposed(r), g, cutoff)
+    x = np.zeros(n_c)
+    for t in range(n_c):
+        s = 0.0
+        for k in range(n_q):
+            s += q[t, k] * u[k]
+        x[t] = s
+    return x
+
+
+@jit
+def closure_workspace(n_q: int, n_c: int) -> tuple[Any, ...]:
+    """The workspace of the closure LPs: every one of them has the n_q rows ``W c = 0`` and at
+    most n_c + 1 columns (O(n_q n_c) memory)."""
+    return workspace(n_q + 1, n_c + 1)
 
 
 @jit
@@ -121,7 +210,7 @@ def form_closure_box(w: FloatArray, tols: FloatArray, ws: tuple[Any, ...], suppo
         st = squeezable_support(w, tols[POSITIVE], ws, support, n_c + 1)
         if st != OPTIMAL:
             return st, False, np.nan, 0
-    rank = numerical_rank(w, tols[RANK])
+    rank = closure_rank(w, tols[RANK])
     full_rank = rank == n_q
     if not full_rank and not always_solve:
         return OPTIMAL, False, 0.0, rank
@@ -129,6 +218,17 @@ def form_closure_box(w: FloatArray, tols: FloatArray, ws: tuple[Any, ...], suppo
         for j in range(n_c):
             if not support[j]:
                 return OPTIMAL, False, 0.0, rank
+    st, d = box_measure(w, ws, c_null)
+    if st != OPTIMAL:
+        return st, False, np.nan, rank
+    return OPTIMAL, full_rank and d > tols[POSITIVE], d, rank
+
+
+@jit
+def box_measure(w: FloatArray, ws: tuple[Any, ...], c_null: FloatArray) -> tuple[int, float]:
+    """The LP (25)-(28) with the box in its n_q-row form (:func:`form_closure_box`):
+    ``(status, d)``, the optimal intensities into ``c_null``."""
+    n_q, n_c = w.shape
     nv = n_c + 1
     a = np.empty((n_q, nv))
     for i in range(n_q):
@@ -152,13 +252,13 @@ def form_closure_box(w: FloatArray, tols: FloatArray, ws: tuple[Any, ...], suppo
         for j in range(n_c):
             c_null[j] = 1.0
     elif st != OPTIMAL:
-        return st, False, np.nan, rank
+        return st, np.nan
     else:
         r = max(0.0, x[n_c])
         d = r / (1.0 + r)
         for j in range(n_c):
             c_null[j] = (r + x[j]) / (1.0 + r)
-    return OPTIMAL, full_rank and d > tols[POSITIVE], d, rank
+    return OPTIMAL, d
 
 
 @jit
@@ -215,14 +315,72 @@ def form_closure_rows(w: FloatArray, a_norm: FloatArray, h_norm: FloatArray, tol
     printed, :func:`measure_lp`); ``(status, closed, d, rank)``, status
     ``UNBOUNDED`` when (A, h) does not bound the LP."""
     n_q, n_c = w.shape
-    rank = numerical_rank(w, tols[RANK])
-    st, x = lp_solve_new(*measure_lp(w, np.ones(n_c, dtype=np.bool_), a_norm, h_norm, False, False))
+    rank = closure_rank(w, tols[RANK])
+    if n_c > LARGE_N_C:
+        st, x = lp_solve_new(*shifted_rows_lp(w, a_norm, h_norm))
+        if st == OPTIMAL:
+            for j in range(n_c):
+                x[j] += x[n_c]  # c = v + d 1
+    else:
+        st, x = lp_solve_new(*measure_lp(w, np.ones(n_c, dtype=np.bool_), a_norm, h_norm, False, False))
     if st != OPTIMAL:
         return st, False, np.nan, rank
     for j in range(n_c):
         c_null[j] = x[j]
     d = max(0.0, x[n_c])
     return OPTIMAL, rank == n_q and d > tols[POSITIVE], d, rank
+
+
+@jit
+def shifted_rows_lp(w: FloatArray, a_norm: FloatArray, h_norm: FloatArray) -> tuple[FloatArray, ...]:
+    """The LP of :func:`form_closure_rows` without the n_c rows (26): with ``c = v + d 1`` it is
+    ``max d  s.t.  W v + (W 1) d = 0,  A v + (A 1) d >= h,  v >= 0,  d >= 0`` (variables
+    ``(v, d)``; n_q + rows(A) rows), the same optimum d."""
+    n_q, n_c = w.shape
+    kr = a_norm.shape[0]
+    rows = n_q + kr
+    a = np.zeros((rows, n_c + 1))
+    rl = np.zeros(rows)
+    ru = np.zeros(rows)
+    for i in range(n_q):
+        s = 0.0
+        for j in range(n_c):
+            a[i, j] = w[i, j]
+            s += w[i, j]
+        a[i, n_c] = s
+    for i in range(kr):
+        s = 0.0
+        for j in range(n_c):
+            a[n_q + i, j] = a_norm[i, j]
+            s += a_norm[i, j]
+        a[n_q + i, n_c] = s
+        rl[n_q + i] = h_norm[i]
+        ru[n_q + i] = np.inf
+    cost = np.zeros(n_c + 1)
+    cost[n_c] = -1.0
+    return cost, a, rl, ru, np.zeros(n_c + 1), np.full(n_c + 1, np.inf)
+
+
+@jit
+def unprevented_twist_dual_lp(w: FloatArray) -> tuple[FloatArray, ...]:
+    """:func:`unprevented_twist_lp` with n_q rows, for many contacts: its dual
+    ``min 1^T u+  s.t.  W (u+ - u-) = W 1,  u+, u- >= 0`` (variables ``(u+, u-)``; feasible at
+    ``u+ = 1`` and bounded below by 0). Its row duals y satisfy ``0 <= W^T y <= 1`` and
+    maximise ``1^T W^T y``: they are the twist z of :func:`unprevented_twist_lp`."""
+    n_q, n_c = w.shape
+    a = np.zeros((n_q, 2 * n_c))
+    b = np.zeros(n_q)
+    for i in range(n_q):
+        s = 0.0
+        for j in range(n_c):
+            a[i, j] = w[i, j]
+            a[i, n_c + j] = -w[i, j]
+            s += w[i, j]
+        b[i] = s
+    cost = np.zeros(2 * n_c)
+    for j in range(n_c):
+        cost[j] = 1.0
+    return cost, a, b, b.copy(), np.zeros(2 * n_c), np.full(2 * n_c, np.inf)
 
 
 @jit
@@ -252,13 +410,38 @@ def unprevented_twist(w: FloatArray, tols: FloatArray, out: FloatArray) -> tuple
     tolerance; ``(status, found)``. Rank-deficient W: a vector of the left null space; else
     :func:`unprevented_twist_lp`."""
     n_q, n_c = w.shape
-    left = null_space_basis(np.ascontiguousarray(w.T), tols[RANK])
+    large = n_c > LARGE_N_C and n_c > n_q
+    if large:
+        left = null_space_basis(wide_factor(w)[1], tols[RANK])  # W^T z = Q R z = 0 iff R z = 0
+    else:
+        left = null_space_basis(np.ascontiguousarray(w.T), tols[RANK])
     if left.shape[1] > 0:
         norm = 0.0
         for k in range(n_q):
             norm += left[k, 0] ** 2
         for k in range(n_q):
             out[k] = left[k, 0] / np.sqrt(norm)
+        return OPTIMAL, True
+    if large:
+        cost, a, rl, ru, cl, cu = unprevented_twist_dual_lp(w)
+        xd = np.empty(2 * n_c)
+        yd = np.empty(n_q)
+        st = lp_solve(cost, a, rl, ru, cl, cu, xd, yd, np.empty(2 * n_c), workspace(n_q, 2 * n_c))
+        if st != OPTIMAL:
+            return st, False
+        total = 0.0
+        norm = 0.0
+        for i in range(n_c):
+            s = 0.0
+            for k in range(n_q):
+                s += w[k, i] * yd[k]
+            total += s
+        for k in range(n_q):
+            norm += yd[k] ** 2
+        if total <= tols[RANK] or norm == 0.0:
+            return OPTIMAL, False
+        for k in range(n_q):
+            out[k] = yd[k] / np.sqrt(norm)
         return OPTIMAL, True
     st, x = lp_solve_new(*unprevented_twist_lp(w))
     if st != OPTIMAL:
@@ -299,7 +482,7 @@ def strong_force_one(w: FloatArray, g: FloatArray, force_scale: float, tols: Flo
     st, closed, _, _ = form_closure_box(w, tols, ws, support, True, False, c_null)
     if st != OPTIMAL:
         return st, np.nan
-    x = lstsq_min_norm(w, g, tols[PINV_CUTOFF])
+    x = closure_min_norm(w, g, tols[PINV_CUTOFF])
     residual = 0.0
     for k in range(n_q):
         v = g[k]
@@ -352,6 +535,8 @@ def two_stage_measure(w: FloatArray, support: BoolArray, a_norm: FloatArray, h_n
         c_out[j] = 0.0
     if not support.any():
         return OPTIMAL, 0.0
+    if box and n_c > LARGE_N_C and support.all():  # c >= d >= 0 on every contact: the form-closure LP
+        return box_measure(w, closure_workspace(w.shape[0], n_c), c_out)
     st, x = lp_solve_new(*measure_lp(w, support, a_norm, h_norm, box, True))
     if st != OPTIMAL:
         return st, np.nan
@@ -382,7 +567,7 @@ def strong_force_single(w: FloatArray, g: FloatArray, force_scale: float, tols: 
                         support: BoolArray, c_null: FloatArray, flags: BoolArray) -> tuple[int, float]:
     """:func:`strong_force_one` with its own workspace."""
     n_q, n_c = w.shape
-    return strong_force_one(w, g, force_scale, tols, workspace(n_c + n_q + 1, 2 * n_c + n_q + 1), c_row, support,
+    return strong_force_one(w, g, force_scale, tols, closure_workspace(n_q, n_c), c_row, support,
                             c_null, flags)
 
 
@@ -392,7 +577,7 @@ def form_closure_single(w: FloatArray, tols: FloatArray, always_solve: bool, c_n
     """:func:`form_closure_box` (measure only) with its own workspace."""
     n_q, n_c = w.shape
     support = np.empty(n_c, dtype=np.bool_)
-    return form_closure_box(w, tols, workspace(n_c + n_q + 1, 2 * n_c + n_q + 1), support, False, always_solve,
+    return form_closure_box(w, tols, closure_workspace(n_q, n_c), support, False, always_solve,
                             c_null)
 
 
@@ -416,7 +601,7 @@ def form_closure_batch(w: FloatArray, length: FloatArray, tols: FloatArray, nchu
     """:func:`form_closure_record` for a stack of physical W, ``prange`` over chunks."""
     nb, n_q, n_c = w.shape
     for ch in prange(nchunks):
-        ws = workspace(n_c + n_q + 1, 2 * n_c + n_q + 1)
+        ws = closure_workspace(n_q, n_c)
         support = np.empty(n_c, dtype=np.bool_)
         c_null = np.empty(n_c)
         for i in range(ch, nb, nchunks):
@@ -443,7 +628,7 @@ def strong_force_batch(w: FloatArray, g: FloatArray, length: FloatArray, tols: F
     """:func:`strong_force_record` for a stack of physical grasps, ``prange`` over chunks."""
     nb, n_q, n_c = w.shape
     for ch in prange(nchunks):
-        ws = workspace(n_c + n_q + 1, 2 * n_c + n_q + 1)
+        ws = closure_workspace(n_q, n_c)
         support = np.empty(n_c, dtype=np.bool_)
         c_row = np.empty(n_c)
         c_null = np.empty(n_c)

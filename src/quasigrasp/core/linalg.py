@@ -45,7 +45,9 @@ def svd_rows_lapack(x: FloatArray, vt: FloatArray) -> FloatArray:
     k = x.shape[0]
     if k == 0:
         return np.zeros(0)
-    _, s, vh = np.linalg.svd(x.T, full_matrices=True)  # x^T = U S V^T: x^T v_j = s_j u_j
+    # x^T = U S V^T: x^T v_j = s_j u_j; V (k x k) needs full matrices only when x^T is wide (m < k),
+    # and a full U would be m x m for the m contacts of a wide W
+    _, s, vh = np.linalg.svd(x.T, full_matrices=x.shape[1] < k)
     vt[:, :] = vh
     out = np.zeros(k)
     out[: s.size] = s

@@ -285,6 +285,48 @@ def entries_of(v: FloatArray, mask: BoolArray) -> FloatArray:
     return out
 
 
+#: above this many rows (contacts) the uniqueness LP is solved in its n-row dual form
+LARGE_ROWS = 256
+
+
+@jit
+def uniqueness_cone_dual(a_p: FloatArray, a_z: FloatArray, tol_opt: float, ws: tuple[Any, ...]
+                         ) -> tuple[int, bool]:
+    """:func:`uniqueness_cone_is_trivial` for many contacts, by the dual of its LP (n rows, not
+    n_p + n_z): ``max (a_z^T 1)^T d  s.t.  a_p d = 0,  0 <= a_z d <= 1`` has the dual
+    ``min 1^T l+  s.t.  a_p^T m + a_z^T (l+ - l-) = a_z^T 1,  l+, l- >= 0`` (m free; feasible at
+    ``l+ = 1``), with the same optimum 1^T s."""
+    n_p, n = a_p.shape
+    n_z = a_z.shape[0]
+    nv = n_p + 2 * n_z
+    a = np.zeros((n, nv))
+    rhs = np.zeros(n)
+    for k in range(n):
+        for i in range(n_p):
+            a[k, i] = a_p[i, k]
+        s = 0.0
+        for i in range(n_z):
+            a[k, n_p + i] = a_z[i, k]
+            a[k, n_p + n_z + i] = -a_z[i, k]
+            s += a_z[i, k]
+        rhs[k] = s
+    cost = np.zeros(nv)
+    cl = np.zeros(nv)
+    cu = np.full(nv, np.inf)
+    for i in range(n_p):
+        cl[i] = -np.inf
+    for i in range(n_z):
+        cost[n_p + i] = 1.0
+    x = np.empty(nv)
+    st = lp_solve(cost, a, rhs, rhs.copy(), cl, cu, x, np.empty(n), np.empty(nv), ws)
+    if st != OPTIMAL:
+        return st, False
+    value = 0.0
+    for i in range(n_z):
+        value += x[n_p + i]
+    return OPTIMAL, not value > tol_opt
+
+
 @jit
 def uniqueness_cone_is_trivial(a_p: FloatArray, a_z: FloatArray, tol_opt: float, ws: tuple[Any, ...]
                                ) -> tuple[int, bool]:
@@ -297,6 +339,8 @@ def uniqueness_cone_is_trivial(a_p: FloatArray, a_z: FloatArray, tol_opt: float,
     n_z = a_z.shape[0]
     if n_z == 0:
         return OPTIMAL, True
+    if n_p + n_z > LARGE_ROWS:
+        return uniqueness_cone_dual(a_p, a_z, tol_opt, ws)
     rows = n_p + n_z
     nv = n + n_z
     ac = np.zeros((rows, nv))
@@ -327,41 +371,41 @@ def largest_dual_support(w: FloatArray, g: FloatArray, b: FloatArray, value: flo
     Homogenised so that the optimal set becomes a cone: ``max 1^T t  s.t.  W c = -g lam,
     b^T c = value lam, c - t >= 0, 0 <= t <= 1, lam >= 1`` (``value`` the optimum ``b^T c*``);
     at the optimum t is the indicator of the largest support; the row ``b^T c = value lam`` holds
-    to ``tol_feas * (1 + |value|)``. Returns the LP's status.
+    to ``tol_feas * (1 + |value|)``. Posed with ``c = t + u``, ``u >= 0`` (variables ``(t, u, lam)``)
+    so that it has the n_q + 1 rows of W and b only, not a row ``c_i - t_i >= 0`` per contact.
+    Returns the LP's status.
     """
     n_q, n_c = w.shape
     nv = 2 * n_c + 1
-    rows = n_q + 1 + n_c
+    rows = n_q + 1
     a = np.zeros((rows, nv))
     for k in range(n_q):
         for i in range(n_c):
             a[k, i] = w[k, i]
+            a[k, n_c + i] = w[k, i]
         a[k, nv - 1] = g[k]
     for i in range(n_c):
         a[n_q, i] = b[i]
-        a[n_q + 1 + i, i] = 1.0
-        a[n_q + 1 + i, n_c + i] = -1.0
+        a[n_q, n_c + i] = b[i]
     a[n_q, nv - 1] = -value
     rl = np.zeros(rows)
     ru = np.zeros(rows)
     slack = tol_feas * (1.0 + abs(value))
     rl[n_q] = -slack
     ru[n_q] = slack
-    for i in range(n_c):
-        ru[n_q + 1 + i] = np.inf
     cost = np.zeros(nv)
     cl = np.zeros(nv)
     cu = np.full(nv, np.inf)
     for i in range(n_c):
-        cost[n_c + i] = -1.0
-        cu[n_c + i] = 1.0
+        cost[i] = -1.0
+        cu[i] = 1.0
     cl[nv - 1] = 1.0
     x = np.empty(nv)
     y = np.empty(rows)
     z = np.empty(nv)
     st = lp_solve(cost, a, rl, ru, cl, cu, x, y, z, ws)
     for i in range(n_c):
-        support[i] = st == OPTIMAL and x[n_c + i] > 0.5
+        support[i] = st == OPTIMAL and x[i] > 0.5
     return st
 
 
@@ -648,7 +692,7 @@ def motion_single(w: FloatArray, g: FloatArray, b: FloatArray, r_factor: FloatAr
     """:func:`motion_physical` with its own workspace (one grasp)."""
     n_q, n_c = w.shape
     return motion_physical(w, g, b, r_factor, tols, extras, tie_break_lp, twist_map, velocity_scale, force_scale,
-                           g_phys, b_phys, workspace(n_q + 1 + n_c, 2 * n_c + 1 + n_q), fout, bout, info)
+                           g_phys, b_phys, workspace(n_q + 1, n_c + n_q + 1), fout, bout, info)
 
 
 @jit

@@ -45,8 +45,8 @@ from numpy.typing import NDArray
 
 from ..atomic import write_atomic
 from ..geometry.polygon import ConvexPolygon, as_pose
-from ..simulation.scene import DEFAULT_SCENE_TOLERANCE, Scene, polygon_inertia
-from ..validation import GraspInputError, as_matrix, as_number, as_positive_number, as_vector, check_keys, clip
+from ..simulation.scene import DEFAULT_SCENE_TOLERANCE, Scene, check_step_size, check_steps, polygon_inertia
+from ..validation import GraspInputError, as_matrix, as_number, as_positive_number, as_vector, check_keys
 from .hand_section import hand_model_from_dict, hand_model_to_dict
 from .json_input import parse_json, read_text
 
@@ -118,12 +118,9 @@ def scene_from_dict(data: Any) -> Scene:
     if "steps" in top and "step_size" in top:
         raise GraspInputError("steps", "give steps or step_size, not both")
     if "step_size" in top:
-        step = as_positive_number(top["step_size"], "step_size")
+        step = check_step_size(as_positive_number(top["step_size"], "step_size"), duration)
     else:
-        steps = top.get("steps", 100)
-        if isinstance(steps, bool) or not isinstance(steps, int) or steps < 1:
-            raise GraspInputError("steps", f"must be an integer >= 1, got {clip(repr(steps))}")
-        step = duration / steps
+        step = duration / check_steps(top.get("steps", 100))
     tol = as_positive_number(top.get("contact_tolerance", DEFAULT_SCENE_TOLERANCE), "contact_tolerance")
     inertia_value = polygon_inertia(polygon, mass) if inertia is None else inertia
     return Scene(polygon, mass, inertia_value, pose, gravity, hand, times, angles, step, tol, name,

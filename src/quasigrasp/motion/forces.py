@@ -18,8 +18,11 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ..closure import size
+from ..closure.size import engine_for, rank_of
 from ..core import motion as core
-from ..core.jit import resolve_engine, run_core
+from ..core.closure import LARGE_N_C
+from ..core.jit import run_core
 from ..grasp import Grasp, as_grasp, numerical_rank
 from ..lp import LinearProgram, LPStatus, solve
 from ..results import ForceStatus, Result
@@ -75,9 +78,14 @@ def force_indeterminacy(grasp: Grasp, motion: MotionResult, engine: str = "auto"
     z = float(b @ c)
     zero = c <= tol.positive
     m = np.vstack([w, b[None, :]])
-    null_dim = n_c - numerical_rank(m, tol.rank)
-    sel = np.eye(n_c)[zero]
-    if numerical_rank(np.vstack([m, sel]), tol.rank) < n_c:
+    if n_c > LARGE_N_C:  # no n_c x n_c array: rank [M; E_Z] = |Z| + rank M_P (Z's columns eliminated)
+        null_dim = n_c - rank_of(m, tol.rank)
+        spans = int(zero.sum()) + rank_of(m[:, ~zero], tol.rank) >= n_c
+    else:
+        null_dim = n_c - numerical_rank(m, tol.rank)
+        sel = np.eye(n_c)[zero]
+        spans = numerical_rank(np.vstack([m, sel]), tol.rank) >= n_c
+    if not spans:
         unique = False
     elif not zero.any():
         unique = True
@@ -87,24 +95,28 @@ def force_indeterminacy(grasp: Grasp, motion: MotionResult, engine: str = "auto"
         cost = -zero.astype(float)
         lo = np.where(zero, 0.0, -np.inf)
         up = np.where(zero, 1.0, np.inf)
-        sol = solve(LinearProgram(cost, m, np.zeros(n_q + 1), np.zeros(n_q + 1), lo, up), engine)
+        sol = solve(LinearProgram(cost, m, np.zeros(n_q + 1), np.zeros(n_q + 1), lo, up), engine_for(engine, n_c))
         if sol.status is not LPStatus.OPTIMAL:
             raise RuntimeError(f"force-uniqueness LP: {sol.status.value}")
         unique = -sol.objective <= tol.optimality * max(1, k)
     if unique:
         return ForceAnalysis(True, motion.contact_forces, motion.contact_forces, null_dim,
                              "the wrench intensities are unique")
+    message = ("statically indeterminate intensities (Section IV-A): "
+               "each c_i ranges over [lower_i, upper_i]; eq (40) with joint torques "
+               "can pin them down")
+    if ranges and n_c > size.PER_CONTACT_LIMIT:
+        return ForceAnalysis(False, None, None, null_dim,
+                             "statically indeterminate intensities (Section IV-A); "
+                             + size.per_contact_note(n_c, "the ranges of c_i"))
     lower = np.zeros(n_c)
     upper = np.full(n_c, np.inf)
     if ranges:
         args = (w, g, b, z, tol.feasibility, lower, upper)
-        st = run_core(core.force_ranges, resolve_engine(engine), *args)
+        st = run_core(core.force_ranges, engine_for(engine, n_c), *args)
         if st != 0:
             raise RuntimeError(f"force-range LPs: status {st}")
-    return ForceAnalysis(False, ng.force_scale * lower + 0.0, ng.force_scale * upper + 0.0, null_dim,
-                         "statically indeterminate intensities (Section IV-A): "
-                         "each c_i ranges over [lower_i, upper_i]; eq (40) with joint torques "
-                         "can pin them down")
+    return ForceAnalysis(False, ng.force_scale * lower + 0.0, ng.force_scale * upper + 0.0, null_dim, message)
 
 
 @dataclass(frozen=True)

@@ -18,7 +18,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
-from ..grasp import Grasp, as_grasp, numerical_rank
+from ..closure.size import rank_of
+from ..grasp import Grasp, as_grasp
 from ..results import Result, ValidityStatus
 from .velocity import MotionResult, MotionStatus
 
@@ -65,7 +66,7 @@ def motion_sensitivity(grasp: Grasp, motion: MotionResult) -> Sensitivity:
     n_q, n_c = w.shape
     rtol = grasp.tolerances.rank
     jn = grasp.normal_jacobian
-    square = n_c == n_q and numerical_rank(grasp.normalized().wrench_matrix, rtol) == n_q
+    square = n_c == n_q and rank_of(grasp.normalized().wrench_matrix, rtol) == n_q
     if motion.status is not MotionStatus.FIRST_ORDER_STABLE:
         return Sensitivity(False, square, None, None, None,
                            f"no linear sensitivity: the motion is {motion.status.value}")
@@ -77,7 +78,7 @@ def motion_sensitivity(grasp: Grasp, motion: MotionResult) -> Sensitivity:
     dq_db[:, tight] = np.linalg.pinv(w_t.T)
     dc_dg = np.zeros((n_c, n_q))
     w_p = w[:, active]
-    independent = numerical_rank(grasp.normalized().wrench_matrix[:, active], rtol) == int(active.sum())
+    independent = rank_of(grasp.normalized().wrench_matrix[:, active], rtol) == int(active.sum())
     if independent:
         dc_dg[active] = -np.linalg.pinv(w_p)
     dq_dtheta = dq_db @ jn if jn is not None else None

@@ -29,6 +29,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import NDArray
 
+from ..closure.size import engine_for
 from ..core import motion as core
 from ..core.jit import interpreted, resolve_engine, run_core
 from ..exact.certificates import MotionCertificate
@@ -206,8 +207,8 @@ def predict_motion(grasp: Grasp, engine: str = "auto", tie_break: str = "auto", 
 def _predict_float(grasp: Grasp, engine: str, tie_break: str) -> MotionResult:
     if tie_break not in ("auto", "kinetic_energy", "norm", "lp"):
         raise GraspInputError("tie_break", f"expected auto, kinetic_energy, norm or lp, got {tie_break!r}")
-    engine = resolve_engine(engine)
     grasp = as_grasp(grasp)
+    engine = engine_for(engine, grasp.n_c)  # "auto": HiGHS for big grasps
     ng = grasp.normalized()
     n_q, n_c = ng.wrench_matrix.shape
     r_factor, metric_name = tie_break_factor(grasp, ng, "norm" if tie_break == "lp" else tie_break)

@@ -17,16 +17,38 @@ from numpy.typing import NDArray
 from ..geometry.polygon import ConvexPolygon
 from ..hand.chain import Palm, PlanarHand
 from ..hand.kinematics import integrate_twist
-from ..tolerances import SIMULATION_TOLERANCES
-from ..validation import GraspInputError, as_vector
+from ..tolerances import DEFAULT_TOLERANCES, SIMULATION_TOLERANCES
+from ..validation import GraspInputError, as_vector, clip
 
-__all__ = ["DEFAULT_SCENE_TOLERANCE", "Scene", "polygon_inertia"]
+__all__ = ["DEFAULT_SCENE_TOLERANCE", "MAX_STEPS", "Scene", "check_steps", "polygon_inertia"]
 
 FloatArray = NDArray[np.float64]
 
 #: Default contact tolerance of scenes (a length): gaps up to this count as contact
 #: (:attr:`quasigrasp.tolerances.SimulationTolerances.contact`).
 DEFAULT_SCENE_TOLERANCE = SIMULATION_TOLERANCES.contact
+
+#: The most steps a scene may ask for (``steps``, or the trajectory's duration over ``step_size``):
+#: each step is an analysis, so a run is bounded in time; a module attribute, read at each check.
+MAX_STEPS = 100_000
+
+
+def check_steps(steps: Any, field: str = "steps") -> int:
+    """``steps`` as an integer in [1, :data:`MAX_STEPS`], else ``GraspInputError(field, ...)``."""
+    if isinstance(steps, bool) or not isinstance(steps, int | np.integer) or steps < 1:
+        raise GraspInputError(field, f"must be an integer >= 1, got {clip(repr(steps))}")
+    if steps > MAX_STEPS:
+        raise GraspInputError(field, f"{steps} steps exceed MAX_STEPS = {MAX_STEPS} "
+                                     "(quasigrasp.simulation.scene.MAX_STEPS)")
+    return int(steps)
+
+
+def check_step_size(step: float, duration: float, field: str = "step_size") -> float:
+    """A step size that makes at most :data:`MAX_STEPS` steps over ``duration``."""
+    if duration / step > MAX_STEPS * (1.0 + DEFAULT_TOLERANCES.roundoff):  # roundoff of duration / step
+        raise GraspInputError(field, f"{step:.3g} makes {duration / step:.3g} steps over the trajectory's "
+                                     f"{duration:.6g} s, more than MAX_STEPS = {MAX_STEPS}")
+    return step
 
 
 def polygon_inertia(polygon: ConvexPolygon, mass: float, about: Any = None) -> float:
@@ -126,8 +148,7 @@ class Scene:
 
     def with_steps(self, steps: int) -> Scene:
         """The same scene with ``steps`` steps over the trajectory."""
-        if isinstance(steps, bool) or not isinstance(steps, int) or steps < 1:
-            raise GraspInputError("steps", f"must be an integer >= 1, got {steps!r}")
+        steps = check_steps(steps)
         from dataclasses import replace
 
         return replace(self, step_size=(self.end_time - self.start_time) / steps)

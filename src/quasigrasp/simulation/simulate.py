@@ -37,7 +37,7 @@ geometry alone. The step never crosses a trajectory waypoint, so theta_dot is co
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -51,9 +51,10 @@ from ..hand.kinematics import GapFunction, gap_functions, integrate_twist, penet
 from ..motion import MotionResult, MotionStatus, predict_motion
 from ..motion.second_order import ContactState, resolve_indeterminate
 from ..tolerances import SIMULATION_TOLERANCES
-from ..validation import GraspInputError
+from ..validation import GraspInputError, clip
+from . import scene as scene_model
 from .result import SimulationResult, SimulationStep
-from .scene import Scene
+from .scene import Scene, check_step_size
 
 __all__ = ["integrate_twist", "resolve_ambiguous", "simulate"]
 
@@ -196,7 +197,7 @@ class _Simulator:
         return None
 
     # ------------------------------------------------------------------ the run
-    def run(self, max_steps: int) -> SimulationResult:
+    def run(self, max_steps: int, progress: Callable[[float], None] | None = None) -> SimulationResult:
         scene = self.scene
         t = scene.start_time
         q = scene.object_pose.copy()
@@ -270,6 +271,8 @@ class _Simulator:
             t, q = stepped
             if scene.end_time - t < _SIM.duration * max(1.0, scene.end_time - scene.start_time):
                 t = scene.end_time
+            if progress is not None:
+                progress(t)
         return SimulationResult(tuple(steps), outcome, message, indeterminate, resolved, scene=scene,
                                 ambiguous_contacts=self.ambiguous)
 
@@ -280,13 +283,15 @@ def simulate(
     steps: int | None = None,
     max_steps: int | None = None,
     higher_order_unstable: str = "stop",
+    progress: Callable[[float], None] | None = None,
 ) -> SimulationResult:
     """Simulate ``scene`` quasi-statically (module docstring); never raises on a physical outcome.
 
     ``steps`` overrides the scene's number of steps; ``max_steps`` bounds the number of
     (possibly shortened) steps, default ``20 * steps + 100``. ``higher_order_unstable``:
     ``"stop"`` (default; outcome ``unstable``) or ``"continue"`` (keep the least-kinetic-energy
-    twist). The result's outcome is ``completed``, ``unstable``, ``infeasible``, ``lost`` or
+    twist). ``progress``, if given, is called with the time reached after each step. The
+    result's outcome is ``completed``, ``unstable``, ``infeasible``, ``lost`` or
     ``error``, with the reason in ``message``.
     """
     if not isinstance(scene, Scene):
@@ -295,9 +300,14 @@ def simulate(
         raise GraspInputError("higher_order_unstable", f"expected stop or continue, got {higher_order_unstable!r}")
     if steps is not None:
         scene = scene.with_steps(steps)
-    budget = 20 * scene.n_steps + 100 if max_steps is None else int(max_steps)
-    if budget < 1:
-        raise GraspInputError("max_steps", "must be >= 1")
-    return _Simulator(scene, higher_order_unstable).run(budget)
+    elif scene.n_steps > scene_model.MAX_STEPS:  # a Scene built in Python with a tiny step_size
+        check_step_size(scene.step_size, scene.end_time - scene.start_time)
+    budget = 20 * scene.n_steps + 100 if max_steps is None else max_steps
+    if isinstance(budget, bool) or not isinstance(budget, int | np.integer) or budget < 1:
+        raise GraspInputError("max_steps", f"must be an integer >= 1, got {clip(repr(budget))}")
+    cap = 20 * scene_model.MAX_STEPS + 100
+    if budget > cap:
+        raise GraspInputError("max_steps", f"{budget} exceeds 20 * MAX_STEPS + 100 = {cap}")
+    return _Simulator(scene, higher_order_unstable).run(budget, progress)
 
 

@@ -9,7 +9,7 @@ import click
 from ...analysis import GraspAnalysis
 from ...analysis import analyze as run_analysis
 from ...files.grasp_file import load_grasp
-from ...report import fmt, fmt_vec, table
+from ...report import falling_rows, fmt, fmt_vec, render_friction, table
 
 __all__ = ["analyze", "render_report"]
 
@@ -26,6 +26,7 @@ def render_report(result: GraspAnalysis, name: str = "") -> str:
     out.append(table(["form closure (eq 25-28)", ""], [
         ["form closure", fc.form_closure],
         ["measure d", fc.measure],
+        *([["measure d (exact)", _ratio(fc.exact_measure)]] if fc.exact else []),
         ["LP optimum", fc.lp_measure],
         ["null intensities", fmt_vec(fc.null_intensities)],
         ["unprevented twist", fmt_vec(fc.certificate)],
@@ -35,6 +36,7 @@ def render_report(result: GraspAnalysis, name: str = "") -> str:
     out.append(table(["strong force closure (eq 37-39)", ""], [
         ["strong force closure", sfc.strong_force_closure],
         ["LP (37) objective", sfc.objective if sfc.lp_feasible else "infeasible in the box (28)"],
+        *([["LP (37) objective (exact)", _ratio(sfc.exact_objective)]] if sfc.exact else []),
         ["null intensities", fmt_vec(sfc.null_intensities)],
         ["c_row = -W^+ g_ext", fmt_vec(sfc.row_intensities)],
         ["squeezable contacts", str([i for i, s in enumerate(sfc.squeezable) if s])],
@@ -57,12 +59,16 @@ def render_report(result: GraspAnalysis, name: str = "") -> str:
         rows.append(["falling twist", fmt_vec(mo.unstable_twist)])
     if mo.crushing_intensities is not None:
         rows.append(["crushing intensities", fmt_vec(mo.crushing_intensities)])
+    rows += falling_rows(mo)
     if result.second_order is not None:
         ho = result.second_order
         rows.append(["second order", ho if isinstance(ho, str) else
                      f"{ho.resolution} (Hessian eigenvalues {fmt_vec(ho.eigenvalues)})"])
     if mo.message:
         rows.append(["note", mo.message])
+    if mo.exact:
+        rows.append(["exact", "status decided in exact arithmetic; certificate checked: "
+                     + _checked(g, fc, sfc, mo)])
     out.append(table(["motion (eq 13, 3', 15)", ""], rows))
     if mo.contact_modes is not None and mo.contact_forces is not None:
         out.append("")
@@ -76,7 +82,33 @@ def render_report(result: GraspAnalysis, name: str = "") -> str:
     sens = result.sensitivity
     if sens.valid:
         out.append(f"sensitivity: {sens.message}")
+    if result.friction is not None:
+        out += ["", render_friction(result.friction)]
+    flagged = [name for name, r in (("form closure", fc), ("strong force closure", sfc), ("motion", mo))
+               if r.borderline]
+    if flagged:
+        out.append("")
+        out.append(f"borderline: {', '.join(flagged)} decided within tolerance of the boundary; "
+                   "run with --exact for a proof")
     return "\n".join(out)
+
+
+def _ratio(value: object) -> str:
+    """A Fraction as ``p/q`` (abbreviated past 60 characters; --json has every digit)."""
+    if value is None:
+        return "-"
+    text = str(value)
+    return text if len(text) <= 60 else f"{text[:28]}...{text[-28:]}"
+
+
+def _checked(grasp: object, *results: object) -> str:
+    from ...exact import CertificateError, check_certificate
+
+    try:
+        ok = all(check_certificate(grasp, r) for r in results)
+    except CertificateError as exc:
+        return f"no ({exc})"
+    return "yes" if ok else "no"
 
 
 @click.command("analyze")
@@ -91,10 +123,19 @@ def render_report(result: GraspAnalysis, name: str = "") -> str:
 @click.option("--second-order", type=click.Choice(["object_faces", "hand_faces"]), default=None,
               help="For an indeterminate velocity, check the potential energy to second order, the contacts "
                    "being flat object faces on hand points (object_faces) or object vertices on flat hand faces.")
-def analyze(file: str, as_json: bool, engine: str, tie_break: str, second_order: str | None) -> None:
+@click.option("--exact", is_flag=True,
+              help="Decide form closure, strong force closure and the motion status in exact rational "
+                   "arithmetic on the file's numbers (decimal strings such as \"0.1\" taken literally), with "
+                   "certificates (in --json as p/q strings).")
+@click.option("--max-contacts", type=click.IntRange(min=1), default=None,
+              help="Refuse a grasp of more contacts than this, with one line (default 200,000: "
+                   "quasigrasp.closure.size.MAX_CONTACTS).")
+def analyze(file: str, as_json: bool, engine: str, tie_break: str, second_order: str | None, exact: bool,
+            max_contacts: int | None) -> None:
     """Closure, motion, contact modes and forces of the grasp in FILE (JSON or YAML)."""
     grasp = load_grasp(file)
-    result = run_analysis(grasp, engine=engine, tie_break=tie_break, second_order=second_order)
+    result = run_analysis(grasp, engine=engine, tie_break=tie_break, second_order=second_order, exact=exact,
+                          max_contacts=max_contacts)
     if as_json:
         click.echo(json.dumps(result.to_dict(), indent=2, allow_nan=False, default=_json_default))
     else:

@@ -7,17 +7,20 @@ import json
 import click
 
 from ...atomic import writable_output_path
+from ...report import round_off
 from ...validation import GraspInputError
+from ..progress import progress_bar
 
 __all__ = ["simulate"]
 
+_BAR = "{desc}: {percentage:3.0f}%|{bar}| t = {n:.3g} of {total:.3g} [{elapsed}<{remaining}]"
+
 
 def _vec(a: object) -> str:
-    import numpy as np
-
+    """A pose or twist as ``(x, y, theta)`` text, roundoff printed as 0 (:func:`quasigrasp.report.round_off`)."""
     if a is None:
         return "-"
-    return "(" + ", ".join(f"{x:.4g}" for x in np.asarray(a, dtype=float)) + ")"
+    return "(" + ", ".join(f"{x:.4g}" for x in round_off(a)) + ")"
 
 
 @click.command("simulate")
@@ -28,16 +31,21 @@ def _vec(a: object) -> str:
               help="Write an animation of the run to this GIF file.")
 @click.option("--table/--no-table", default=True, show_default=True, help="Print the step table (text output).")
 @click.option("--force", is_flag=True, help="Overwrite an existing output file (or replace a symbolic link itself).")
-def simulate(scene_file: str, as_json: bool, steps: int | None, gif: str | None, table: bool, force: bool) -> None:
-    """Simulate SCENE (a scene JSON file, see docs/scenes.md) and print the outcome: why it
+def simulate(scene_file: str, as_json: bool, steps: int | None, gif: str | None, table: bool, force: bool) -> int:
+    """Simulate SCENE (a scene JSON file, see docs/scenes.md, or example:NAME) and print the outcome: why it
     stopped, the steps, the indeterminate counts and the final pose (or --json)."""
     from ...files.scene_file import load_scene
+    from ...simulation import scene as scene_model
     from ...simulation.simulate import simulate as run
 
+    if steps is not None:
+        scene_model.check_steps(steps, "--steps")
     if gif is not None:
         writable_output_path(gif, "--gif", (".gif",), force)
     scene = load_scene(scene_file)
-    result = run(scene, steps=steps)
+    start, span = scene.start_time, scene.end_time - scene.start_time
+    with progress_bar(span, "simulate", "s (scene time)", bar_format=_BAR) as bar:
+        result = run(scene, steps=steps, progress=lambda t: bar.update(t - start - bar.n))
     if gif is not None:
         try:
             from ...plotting.animate import write_gif
@@ -51,7 +59,7 @@ def simulate(scene_file: str, as_json: bool, steps: int | None, gif: str | None,
             raise GraspInputError("--gif", exc.problem) from None
     if as_json:
         click.echo(json.dumps(result.to_dict()))
-        return
+        return _exit_status(result)
     if table:
         click.echo(f"{'step':>4}  {'time':>8}  {'pose (x, y, theta)':<30} {'contacts':>8}  {'status':<19} resolution")
         for s in result.steps:
@@ -66,3 +74,14 @@ def simulate(scene_file: str, as_json: bool, steps: int | None, gif: str | None,
     click.echo(f"final pose: {_vec(result.final_pose)}")
     if gif is not None:
         click.echo(f"animation: {gif}")
+    return _exit_status(result)
+
+
+def _exit_status(result: object) -> int:
+    """0, or 2 with one line on stderr when the run ended in ``error`` (a run that could not go on:
+    the step budget exhausted, contacts that could not be kept closed)."""
+    if getattr(result, "outcome", None) != "error":
+        return 0
+    message = " ".join(str(getattr(result, "message", "")).split())
+    click.echo(f"quasigrasp: error: simulate: the run ended in error: {message}", err=True)
+    return 2
