@@ -109,8 +109,6 @@ def test_simulate_takes_an_example_name(capsys: pytest.CaptureFixture[str]) -> N
     assert json.loads(capsys.readouterr().out)["outcome"] == "unstable"
 
 
-@pytest.mark.xfail(strict=True, reason="quasigrasp.batch.run.analyze_file stats the input path itself (os.stat) "
-                                       "before the batch reader resolves example:NAME: it needs resolve_input")
 def test_batch_takes_an_example_name(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["batch", "example:sample_batch", "--only", "closure"]) == 0
     lines = [json.loads(s) for s in capsys.readouterr().out.splitlines()]

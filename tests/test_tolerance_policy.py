@@ -33,6 +33,8 @@ ALLOWED: dict[tuple[str, str, str], str] = {
     ("cli/commands/paper.py", "1e-3", "if r.d >= 1e-3 else fmt(r.d, 2)"):
         "display, not a tolerance: a d below 1e-3 would read 0.000 with the table's three decimals, so it is "
         "printed in scientific notation",
+    ("batch/run.py", "1e-9", "rate = records / max(time.perf_counter() - self.start, 1e-9)"):
+        "a floor on an elapsed time (seconds) so that the progress rate is finite, not a tolerance",
     ("files/grasp_columns.py", "1e-280", "_TINY_NORMAL2 = 1e-280"):
         "the range of IEEE doubles, not a tolerance: a squared normal length below it underflows when the "
         "normal is normalised, so the fast reader leaves that grasp to the checking path",

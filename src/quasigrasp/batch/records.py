@@ -25,6 +25,7 @@ from ..files.grasp_columns import ContactColumns, columns_from_records, finish_g
 from ..files.grasp_file import grasp_from_dict
 from ..grasp import Grasp
 from ..motion import predict_motion
+from ..tolerances import DEFAULT_TOLERANCES
 from ..validation import GraspInputError
 
 __all__ = ["analyze_columns", "analyze_records", "analyze_records_fast", "error_result", "kernel_arrays"]
@@ -154,7 +155,7 @@ def kernel_arrays(c: ContactColumns) -> tuple[np.ndarray, np.ndarray, np.ndarray
     else:
         hv = c.hand_velocity
         b = np.add.reduce(u * hv, axis=2)
-        b = np.where(np.abs(b) <= 1e-12 * np.sqrt(np.add.reduce(hv * hv, axis=2)), 0.0, b) + 0.0
+        b = np.where(np.abs(b) <= DEFAULT_TOLERANCES.roundoff * np.sqrt(np.add.reduce(hv * hv, axis=2)), 0.0, b) + 0.0
     s = np.zeros((nb, n_q, n_q))
     s[:, np.arange(n_q), np.arange(n_q)] = 1.0
     if d == 2:

@@ -29,6 +29,7 @@ from typing import Any
 
 from ..files.batch_output import ResultBlock, encode_results, open_output
 from ..files.batch_records import RawRecords, open_batch_source, parse_chunk, parse_exact
+from ..files.examples import resolve_input
 from ..files.grasp_columns import columns_from_records
 from ..files.grasp_file import grasp_from_dict
 from ..validation import GraspInputError
@@ -424,7 +425,7 @@ def analyze_file(input: str | Path, output: str | Path | None = None, *, fast: b
     ``dask`` a scheduler's address (``"local"``: a LocalCluster of ``workers`` processes on this
     machine). ``progress``: a progress bar on stderr (default: when stderr is a terminal).
     """
-    input_s = str(input)
+    input_s = str(input) if str(input) == "-" else str(resolve_input(input))  # example:NAME names a packaged file
     options = Options(fast, tuple(sections), engine)
     if chunk_size < 1:
         raise GraspInputError("--chunk-size", f"must be at least 1, got {chunk_size}")

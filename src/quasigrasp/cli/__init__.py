@@ -25,7 +25,7 @@ COMMANDS: dict[str, tuple[str, str, str]] = {
     "analyze": ("quasigrasp.cli.commands.analyze", "analyze", "Analyse one grasp file: closure, motion, forces."),
     "paper": ("quasigrasp.cli.commands.paper", "paper", "Reproduce the paper's tables, figures and experiment."),
     "bench": ("quasigrasp.cli.commands.bench", "bench", "The paper's timing experiment, reproduced and beaten."),
-    "batch": ("quasigrasp.cli.commands.batch", "batch", "Analyse many grasps (JSON lines) at once."),
+    "batch": ("quasigrasp.cli.commands.batch", "batch", "Analyse many grasps (JSON lines, JSON list, Parquet)."),
     "plot": ("quasigrasp.cli.commands.plot", "plot", "Draw a grasp: contacts, forces, predicted motion."),
     "simulate": ("quasigrasp.cli.commands.simulate", "simulate", "Quasi-static manipulation along a joint trajectory."),
     "study": ("quasigrasp.cli.commands.study", "study", "The paper's simulation study on random polygons."),
