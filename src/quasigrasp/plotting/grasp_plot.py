@@ -492,6 +492,20 @@ def _legend(ax: Any, below: bool = False, right: float = 1.02) -> None:
 _FLAT = 0.55
 
 
+def _load_notes(ax: Any, grasp: Grasp, load: Any, load_vec: FloatArray | None, load_label: str, scaled: bool,
+                force_scale: float | None) -> tuple[FloatArray | None, FloatArray | None]:
+    """The notes of the load's arrow (no load; the force scale) and the drawn arrow's vector
+    (``load_vec``, None when none was drawn) as ``(gravity_vector, external_vector)`` for
+    :class:`PlotData`, 2-D and 3-D alike."""
+    if load_vec is None and load is None:
+        _note(ax, load_label)
+    if scaled and force_scale:
+        _note(ax, f"force scale: 1 unit = {force_scale:.3g} long")
+    if load_vec is None:
+        return None, None
+    return (load_vec, None) if grasp.gravity is not None else (None, load_vec)
+
+
 def _note(ax: Any, text: str) -> None:
     """A legend entry with no symbol (a scale, a value)."""
     ax.plot([], [], " ", label=text)
@@ -593,7 +607,6 @@ def _plot_planar(grasp: Grasp, motion: MotionResult | None, ax: Any, polygon: An
     for i, p in enumerate(bases):
         ax.annotate(labels[i], p, textcoords="offset points", xytext=tuple(-12.0 * unit[i]), ha="center",
                     va="center", fontsize=9, fontweight="bold", color="0.1", zorder=9)
-    gravity_vector = external_vector = None
     if com is not None:
         ax.plot(com[0], com[1], marker="o", mfc="white", mec="k", ms=8, zorder=8, label="centre of mass")
     if load_vec is not None and load_point is not None:
@@ -601,14 +614,8 @@ def _plot_planar(grasp: Grasp, motion: MotionResult | None, ax: Any, polygon: An
                   scale=1.0, color=_GRAVITY_COLOR, width=0.007, zorder=7,
                   label=load_label if scaled else f"{load_label}, not to scale")
         cloud.append(np.vstack([load_point, load_point + load_vec]))
-        if grasp.gravity is not None:
-            gravity_vector = load_vec
-        else:
-            external_vector = load_vec
-    elif load is None:
-        _note(ax, load_label)
-    if scaled and force_scale:
-        _note(ax, f"force scale: 1 unit = {force_scale:.3g} long")
+    drawn = load_vec if load_vec is not None and load_point is not None else None
+    gravity_vector, external_vector = _load_notes(ax, grasp, load, drawn, load_label, scaled, force_scale)
 
     # the motion
     twist, kind_t = _drawn_twist(motion)
@@ -801,7 +808,6 @@ def _plot_spatial(grasp: Grasp, motion: MotionResult | None, ax: Any, title: str
         q = p - unit[i] * 0.05 * size
         ax.text(q[0], q[1], q[2], labels[i], fontsize=9, fontweight="bold", color="0.1", ha="center", va="center",
                 zorder=10)
-    gravity_vector = external_vector = None
     if com is not None:
         ax.scatter([com[0]], [com[1]], [com[2]], color="white", edgecolors="k", s=50, depthshade=False,
                    label="centre of mass")
@@ -810,14 +816,8 @@ def _plot_spatial(grasp: Grasp, motion: MotionResult | None, ax: Any, title: str
                   color=_GRAVITY_COLOR, linewidth=2.2, arrow_length_ratio=0.15,
                   label=load_label if scaled else f"{load_label}, not to scale")
         cloud.append(np.vstack([load_point, load_point + load_vec]))
-        if grasp.gravity is not None:
-            gravity_vector = load_vec
-        else:
-            external_vector = load_vec
-    elif load is None:
-        _note(ax, load_label)
-    if scaled and force_scale:
-        _note(ax, f"force scale: 1 unit = {force_scale:.3g} long")
+    drawn = load_vec if load_vec is not None and load_point is not None else None
+    gravity_vector, external_vector = _load_notes(ax, grasp, load, drawn, load_label, scaled, force_scale)
 
     hand_v, hand_label = _hand_velocities(grasp)
     twist, kind_t = _drawn_twist(motion)
