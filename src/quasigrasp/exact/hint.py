@@ -12,6 +12,8 @@ only on exactly degenerate geometry) says ``borderline=True`` and its message en
 
 from __future__ import annotations
 
+from ..tolerances import DEFAULT_TOLERANCES
+
 __all__ = ["BORDERLINE_FACTOR", "HINT", "near", "with_hint"]
 
 #: how many tolerances away from a boundary an answer still counts as borderline
@@ -20,9 +22,12 @@ HINT = "borderline: run with exact=True"
 
 
 def near(value: float, tol: float, zero_counts: bool = False) -> bool:
-    """Is ``|value|`` within ``BORDERLINE_FACTOR * tol`` of 0 (an exact 0 only with ``zero_counts``)?"""
+    """Is ``|value|`` within ``BORDERLINE_FACTOR * tol`` of 0 (an exact 0 only with ``zero_counts``)?
+    A value at roundoff level (``|value| <= DEFAULT_TOLERANCES.roundoff``, the values are of the
+    normalised problem) counts as an exact 0: whether an engine leaves 1.9e-16 or 0.0 there must
+    not change the answer."""
     v = abs(float(value))
-    if v == 0.0:
+    if v <= DEFAULT_TOLERANCES.roundoff:
         return zero_counts
     return v <= BORDERLINE_FACTOR * tol
 

@@ -13,7 +13,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..motion import MotionStatus
-from ..results import Record, Result, SimulationOutcome
+from ..results import Record, Result, SimulationOutcome, json_meta
 
 __all__ = ["SimulationResult", "SimulationStep"]
 
@@ -31,7 +31,9 @@ class SimulationStep(Record):
     ``contact_modes`` per contact; ``contact_bodies`` which hand body each contact is on
     ("palm", "finger 0 link 1", ...); ``resolution`` for indeterminate steps: how the
     indeterminacy was settled ("higher_order_stable", "higher_order_unstable",
-    "unresolved"), None otherwise.
+    "unresolved"), None otherwise; ``falling_acceleration`` the start of the fall of an unstable
+    step (Gauss's principle, :attr:`quasigrasp.motion.MotionResult.falling_acceleration`: only
+    with the hand at rest); ``grasp`` the step's grasp (not in the JSON).
     """
 
     index: int
@@ -46,6 +48,8 @@ class SimulationStep(Record):
     contact_modes: tuple[str, ...] | None
     contact_bodies: tuple[str, ...] = ()
     resolution: str | None = None
+    falling_acceleration: Any = None  # a quasigrasp.motion.falling.FallingMotion
+    grasp: Any = field(default=None, repr=False, compare=False, metadata=json_meta(json=False))
 
 
 @dataclass(frozen=True)
@@ -78,11 +82,37 @@ class SimulationResult(Result):
     def final_pose(self) -> FloatArray:
         return self.steps[-1].object_pose if self.steps else np.full(3, np.nan)
 
+    def friction_budget(self) -> tuple[float, int | None, str]:
+        """The run's friction budget: the least friction bound μ̄
+        (:func:`quasigrasp.friction_bound`) over its first-order stable and indeterminate steps,
+        ``(mu_bar, step index, what binds it)``; ``(inf, None, ...)`` when friction can spoil
+        none of them. Friction up to μ̄ at every contact leaves every step's frictionless
+        prediction a consistent Coulomb solution. Computed when asked (a few ms a step).
+
+        (``inf`` is written as null in :meth:`to_dict`.)
+        """
+        from ..friction import friction_bound
+
+        kept = [s for s in self.steps
+                if s.grasp is not None and s.status in (MotionStatus.FIRST_ORDER_STABLE, MotionStatus.INDETERMINATE)]
+        if not kept:
+            return float("inf"), None, "no step has a frictionless prediction to keep"
+        best, where, why = float("inf"), None, "friction spoils no step's prediction"
+        for s in kept:
+            bound = friction_bound(s.grasp)
+            if bound.mu_bar < best:
+                best, where, why = float(bound.mu_bar), s.index, bound.binding
+        return best, where, why
+
     def status_counts(self) -> dict[str, int]:
         counts: dict[str, int] = {}
         for s in self.steps:
             counts[s.status.value] = counts.get(s.status.value, 0) + 1
         return counts
+
+    def _budget_json(self) -> tuple[float | None, int | None, str]:
+        mu_bar, step, why = self.friction_budget()
+        return (mu_bar if np.isfinite(mu_bar) else None), step, why
 
     def to_dict(self) -> dict[str, Any]:
         return {  # the summary keys (n_steps, status_counts, final_pose) beside the fields
@@ -95,5 +125,6 @@ class SimulationResult(Result):
             "ambiguous_contacts": self.ambiguous_contacts,
             "status_counts": self.status_counts(),
             "final_pose": np.asarray(self.final_pose).tolist(),
+            "friction_budget": dict(zip(("mu_bar", "step", "binding"), self._budget_json(), strict=True)),
             "steps": [s.to_dict() for s in self.steps],
         }

@@ -44,7 +44,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..geometry.polygon import rotation_2d
-from ..grasp import Gravity
+from ..grasp import Grasp, Gravity
 from ..hand.chain import PlanarHand
 from ..hand.contacts import HandContact, find_contacts, grasp_from_contacts
 from ..hand.kinematics import GapFunction, gap_functions, integrate_twist, penetration_depth, project_pose
@@ -94,6 +94,7 @@ class _Analysis:
     motion: MotionResult | None
     problem: str = ""
     outcome: str = ""
+    grasp: Grasp | None = None
 
 
 class _Simulator:
@@ -124,7 +125,7 @@ class _Simulator:
             return _Analysis(list(found), None, "interlocked corners: a vertex-vertex contact has no normal", "error")
         grasp = grasp_from_contacts(self.polygon, q, contacts, hand, theta, self.scene.joint_velocity(t),
                                     gravity=self.gravity(q))
-        return _Analysis(contacts, predict_motion(grasp))
+        return _Analysis(contacts, predict_motion(grasp), grasp=grasp)
 
     # ------------------------------------------------------------------ one step
     def _trial(self, t: float, q: FloatArray, twist: FloatArray, h: float, gaps: Sequence[GapFunction],
@@ -242,6 +243,8 @@ class _Simulator:
                 contact_modes=None if m is None else m.contact_modes,
                 contact_bodies=tuple(_body_name(c) for c in a.contacts),
                 resolution=resolution,
+                falling_acceleration=None if m is None else m.falling_acceleration,
+                grasp=a.grasp,
             ))
             if stop is not None:
                 outcome, message = stop

@@ -72,6 +72,14 @@ def simulate(scene_file: str, as_json: bool, steps: int | None, gif: str | None,
         click.echo(f"ambiguous vertex-vertex contacts met: {result.ambiguous_contacts} "
                    "(given the bisector of their normal cone)")
     click.echo(f"final pose: {_vec(result.final_pose)}")
+    last = result.steps[-1] if result.steps else None
+    if last is not None and last.falling_acceleration is not None:
+        fall = last.falling_acceleration
+        click.echo(f"the fall (Gauss's principle): acceleration {_vec(fall.acceleration)}; contacts that stay "
+                   f"{list(fall.staying_contacts)}, break {list(fall.breaking_contacts)}")
+    mu_bar, step, why = result.friction_budget()
+    click.echo(f"friction budget: {why}" if step is None
+               else f"friction budget: mu_bar = {mu_bar:.4g} (step {step}: {why})")
     if gif is not None:
         click.echo(f"animation: {gif}")
     return _exit_status(result)
