@@ -352,11 +352,28 @@ def matmul(a: FloatArray, b: FloatArray) -> FloatArray:
 @jit
 def lstsq_min_norm(a: FloatArray, b: FloatArray, cutoff: float) -> FloatArray:
     """Least-norm least-squares solution of ``a x = b`` through the SVD of
-    :func:`svd_rows`, singular values at most ``cutoff * sigma_max`` dropped
-    (``cutoff <= 0``: numpy's ``lstsq`` default, ``eps * max(m, n)``)."""
+    :func:`svd_rows` on the shorter side of ``a`` (for a wide 3 x n_c W, an SVD of its 3 rows,
+    not of n_c rows: a tenth of the cost), singular values at most ``cutoff * sigma_max``
+    dropped (``cutoff <= 0``: numpy's ``lstsq`` default, ``eps * max(m, n)``)."""
     m, n = a.shape
     x = np.zeros(n)
     if m == 0 or n == 0:
+        return x
+    if m < n:  # wide (a grasp's W): the SVD of a's m rows, a = V S U^T with (vt a)[j] = s_j u_j^T
+        vm = np.empty((m, m))
+        sm = svd_rows(a, vm)
+        cut = (cutoff if cutoff > 0.0 else _EPS * max(m, n)) * sm.max()
+        for j in range(m):
+            if sm[j] > cut:
+                f = 0.0  # x = sum_j u_j v_j^T b / s_j = sum_j (vt a)[j] (v_j^T b) / s_j^2
+                for i in range(m):
+                    f += vm[j, i] * b[i]
+                f /= sm[j] * sm[j]
+                for t in range(n):
+                    r = 0.0
+                    for i in range(m):
+                        r += vm[j, i] * a[i, t]
+                    x[t] += r * f
         return x
     vt = np.empty((n, n))
     s = svd_rows(transposed(a), vt)  # a v_j = s_j u_j,  v_j = vt[j]
