@@ -1,4 +1,4 @@
-"""A command whose optional extra is missing says which extra to install (one line, exit 1)."""
+"""A command whose optional extra is missing says which extra to install (one line, exit 2)."""
 
 from __future__ import annotations
 
@@ -18,7 +18,7 @@ def test_plot_without_its_extra_names_the_extra(tmp_path: Path, hidden: str, ext
             f"sys.exit(main(['plot', {str(EXAMPLES / 'figure5_v_groove.json')!r}, '-o', "
             f"{str(tmp_path / 'x.png')!r}]))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
-    assert out.returncode == 1
+    assert out.returncode == 2
     assert out.stderr == (f"quasigrasp: error: this needs {hidden}, an optional extra: "
                           f"pip install 'quasigrasp[{extra}]'\n")
     assert out.stdout == ""

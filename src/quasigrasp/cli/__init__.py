@@ -107,7 +107,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             return 1
         click.echo(f"quasigrasp: error: this needs {top}, an optional extra: "
                    f"pip install 'quasigrasp[{OPTIONAL_EXTRAS[top]}]'", err=True)
-        return 1
+        return 2  # as bad input: the user can mend it
     except BrokenPipeError:
         return 0
     except KeyboardInterrupt:
