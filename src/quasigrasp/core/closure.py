@@ -404,6 +404,19 @@ def unprevented_twist_lp(w: FloatArray) -> tuple[FloatArray, ...]:
     return cost, a, np.zeros(n_c), np.zeros(n_c), cl, cu
 
 
+@jit(inline=True)
+def _unit_into(z: FloatArray, n_q: int, out: FloatArray) -> bool:
+    """Into ``out``: the first n_q entries of ``z`` scaled to unit length; False when they are 0."""
+    norm = 0.0
+    for k in range(n_q):
+        norm += z[k] ** 2
+    if norm == 0.0:
+        return False
+    for k in range(n_q):
+        out[k] = z[k] / np.sqrt(norm)
+    return True
+
+
 @jit
 def unprevented_twist(w: FloatArray, tols: FloatArray, out: FloatArray) -> tuple[int, bool]:
     """Into ``out``: a unit twist z != 0 with ``W^T z >= 0`` (Theorem 1) when one exists beyond
@@ -416,12 +429,7 @@ def unprevented_twist(w: FloatArray, tols: FloatArray, out: FloatArray) -> tuple
     else:
         left = null_space_basis(np.ascontiguousarray(w.T), tols[RANK])
     if left.shape[1] > 0:
-        norm = 0.0
-        for k in range(n_q):
-            norm += left[k, 0] ** 2
-        for k in range(n_q):
-            out[k] = left[k, 0] / np.sqrt(norm)
-        return OPTIMAL, True
+        return OPTIMAL, _unit_into(left[:, 0].copy(), n_q, out)
     if large:
         cost, a, rl, ru, cl, cu = unprevented_twist_dual_lp(w)
         xd = np.empty(2 * n_c)
@@ -430,33 +438,19 @@ def unprevented_twist(w: FloatArray, tols: FloatArray, out: FloatArray) -> tuple
         if st != OPTIMAL:
             return st, False
         total = 0.0
-        norm = 0.0
         for i in range(n_c):
             s = 0.0
             for k in range(n_q):
                 s += w[k, i] * yd[k]
             total += s
-        for k in range(n_q):
-            norm += yd[k] ** 2
-        if total <= tols[RANK] or norm == 0.0:
-            return OPTIMAL, False
-        for k in range(n_q):
-            out[k] = yd[k] / np.sqrt(norm)
-        return OPTIMAL, True
+        return OPTIMAL, total > tols[RANK] and _unit_into(yd, n_q, out)
     st, x = lp_solve_new(*unprevented_twist_lp(w))
     if st != OPTIMAL:
         return st, False
     total = 0.0
-    norm = 0.0
     for i in range(n_c):
         total += x[n_q + i]
-    for k in range(n_q):
-        norm += x[k] ** 2
-    if total <= tols[RANK] or norm == 0.0:
-        return OPTIMAL, False
-    for k in range(n_q):
-        out[k] = x[k] / np.sqrt(norm)
-    return OPTIMAL, True
+    return OPTIMAL, total > tols[RANK] and _unit_into(x, n_q, out)
 
 
 # entries of strong_force_one's ``flags`` output

@@ -41,13 +41,14 @@ import numpy as np
 from matplotlib.animation import PillowWriter
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
-from matplotlib.patches import Arc, Circle, FancyArrowPatch, Polygon
+from matplotlib.patches import Circle, Polygon
 from numpy.typing import NDArray
 
 from ..atomic import check_output_target, write_atomic
 from ..geometry.polygon import transform_points
 from ..tolerances import DISPLAY_TOLERANCES
 from ..validation import GraspInputError
+from .grasp_plot import _sense_arc
 
 __all__ = ["AnimationData", "falling_twist", "scene_parts", "write_gif"]
 
@@ -272,17 +273,6 @@ def _fall_poses(pose: FloatArray, twist: FloatArray, body: FloatArray, n: int) -
     return [integrate_twist(pose, twist, duration * (k + 1) / n) for k in range(n)]
 
 
-def _sense_arc(ax: Any, centre: FloatArray, radius: float, w: float, color: str) -> None:
-    start, sweep = 60.0, 300.0
-    ax.add_patch(Arc(tuple(centre), 2 * radius, 2 * radius, theta1=start, theta2=start + sweep, color=color,
-                     lw=1.6, zorder=8))
-    end = math.radians(start + sweep) if w > 0 else math.radians(start)
-    tip = centre + radius * np.array([math.cos(end), math.sin(end)])
-    tangent = np.array([-math.sin(end), math.cos(end)]) * (1.0 if w > 0 else -1.0)
-    ax.add_patch(FancyArrowPatch(tuple(tip - 0.35 * radius * tangent), tuple(tip + 0.05 * radius * tangent),
-                                 arrowstyle="-|>", mutation_scale=12, color=color, lw=1.6, zorder=8))
-
-
 # ------------------------------------------------------------------------------ public
 def write_gif(
     result: Any,
@@ -449,7 +439,7 @@ def write_gif(
             if limits[0] <= icr[0] <= limits[1] and limits[2] <= icr[1] <= limits[3]:
                 ax.plot(icr[0], icr[1], marker="X", color=color, ms=11, mec="k", ls="none", zorder=9,
                         label=f"ICR ({icr[0]:.3g}, {icr[1]:.3g}), {sense}")
-                _sense_arc(ax, icr, 0.06 * size, float(t[2]), color)
+                _sense_arc(ax, icr, 0.06 * size, float(t[2]), color, zorder=8)
             else:
                 ax.plot([], [], " ", label=f"ICR ({icr[0]:.3g}, {icr[1]:.3g}), {sense}: out of view")
         if force_scale is not None:

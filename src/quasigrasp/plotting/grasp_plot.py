@@ -521,16 +521,17 @@ def _points_inside(outline: FloatArray, pts: FloatArray) -> FloatArray:
     return pts[np.all(cross >= 0.0, axis=1)]
 
 
-def _sense_arc(ax: Any, centre: FloatArray, radius: float, w: float, color: str) -> None:
-    """An arc of 300 degrees about ``centre`` with an arrowhead in the sense of ``w``."""
+def _sense_arc(ax: Any, centre: FloatArray, radius: float, w: float, color: str, zorder: float = 7) -> None:
+    """An arc of 300 degrees about ``centre`` with an arrowhead in the sense of ``w`` (the pictures
+    and the GIF frames)."""
     start, sweep = 60.0, 300.0
     ax.add_patch(Arc(tuple(centre), 2 * radius, 2 * radius, theta1=start, theta2=start + sweep, color=color,
-                     lw=1.6, zorder=7))
+                     lw=1.6, zorder=zorder))
     end = math.radians(start + sweep) if w > 0 else math.radians(start)
     tip = centre + radius * np.array([math.cos(end), math.sin(end)])
     tangent = np.array([-math.sin(end), math.cos(end)]) * (1.0 if w > 0 else -1.0)
     ax.add_patch(FancyArrowPatch(tuple(tip - 0.35 * radius * tangent), tuple(tip + 0.05 * radius * tangent),
-                                 arrowstyle="-|>", mutation_scale=12, color=color, lw=1.6, zorder=7))
+                                 arrowstyle="-|>", mutation_scale=12, color=color, lw=1.6, zorder=zorder))
 
 
 # ------------------------------------------------------------------------------ planar
