@@ -219,7 +219,7 @@ def predict_motion_batch(
     forces = np.full((nb, n_c), np.nan)
     maint = np.zeros((nb, n_c), dtype=np.bool_)
     residual = np.full(nb, np.nan)
-    tols = tolerances.as_array()
+    tols = tolerances.as_array(n_c)
     if engine == "fast" and nb:
         core_motion.motion_batch(w, gv, bv, length, chol, tols, _nchunks(nb, n_c), status, q_dot, q_lp, forces,
                                  maint, residual)
@@ -231,7 +231,31 @@ def predict_motion_batch(
         for i in np.flatnonzero(fallback):
             status[i], residual[i] = run(w[i], gv[i], bv[i], float(length[i]), chol[i], tols, ws, scratch, q_dot[i],
                                          q_lp[i], forces[i], maint[i])
+    exact_rows = np.flatnonzero(status == core_motion.ILL_CONDITIONED)
+    if exact_rows.size:  # ill-conditioned (tolerances.conditioning): exact arithmetic decides, as predict_motion
+        _exact_rows(exact_rows, w, gv, bv, tolerances, status, q_dot, q_lp, forces, maint, residual)
+        fallback[exact_rows] = True
     return MotionBatch(status, q_dot, forces, maint, residual, q_lp, fallback)
+
+
+def _exact_rows(rows: NDArray[np.int64], w: FloatArray, g: FloatArray, b: FloatArray, tolerances: Tolerances,
+                status: NDArray[np.int8], q_dot: FloatArray, q_lp: FloatArray, forces: FloatArray,
+                maint: BoolArray, residual: FloatArray) -> None:
+    """The rows of ill-conditioned grasps, decided in exact arithmetic on their physical arrays
+    (:func:`quasigrasp.motion.velocity.exact_motion` of the matrix-form grasp)."""
+    from .grasp import Grasp
+    from .motion.velocity import exact_motion
+    from .results import MOTION_STATUS_CODES
+
+    code_of = {name: code for code, name in MOTION_STATUS_CODES.items()}
+    for i in rows.tolist():
+        r = exact_motion(Grasp.from_matrices(w[i], g[i], b[i], tolerances=tolerances))
+        status[i] = code_of[r.status]
+        if r.object_velocity is not None and r.contact_forces is not None and r.contact_modes is not None:
+            q_dot[i], forces[i] = r.object_velocity, r.contact_forces
+            q_lp[i] = r.lp_velocity if r.lp_velocity is not None else r.object_velocity
+            maint[i] = [m == "maintained" for m in r.contact_modes]
+            residual[i] = np.nan if r.power_residual is None else r.power_residual
 
 
 def form_closure_batch(W: ArrayLike, *, tolerances: Tolerances = DEFAULT_TOLERANCES,

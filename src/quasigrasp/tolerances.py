@@ -32,6 +32,14 @@ absolute tolerances below apply to numbers of order one.
                        has no length (L = 1): pure forces, or normals through one point.
 ``twist_roundoff``     entries of a twist mapped back to physical units below this times its
                        largest (at least 1) are exactly 0.
+``conditioning``       a singular value of the normalised W_n between ``rank`` and this times
+                       sigma_max makes a grasp *ill-conditioned* (normals through nearly one
+                       point): equilibrium would need forces of order 1 / sigma_min, and a
+                       floating-point engine would decide it by its own tolerances. Its motion
+                       is then decided in exact rational arithmetic, whatever the engine (for
+                       grasps of at most :data:`EXACT_CONTACTS` contacts). Singular values
+                       between ``roundoff`` and ``rank`` times sigma_max are dropped from W_n
+                       before the motion LPs, as the rank rule drops them.
 ``bland_after``        consecutive degenerate pivots of the dense simplex before Bland's rule.
 ``iteration_base``,    the dense simplex stops after ``base + per_variable * (m + n)``
 ``iterations_per_      iterations (then HiGHS takes over).
@@ -48,8 +56,8 @@ per_variable``         :func:`quasigrasp.motion.least_norm.nnls`) stops after th
 
 Inside the compiled core the tolerances travel as the array :meth:`Tolerances.as_array`,
 indexed by the constants ``RANK``, ``FEASIBILITY``, ``POSITIVE``, ``OPTIMALITY``,
-``EQUILIBRIUM``, ``PINV_CUTOFF``, ``ROUNDOFF``, ``NO_LENGTH`` and ``TWIST_ROUNDOFF`` of this module
-(the fields after ``twist_roundoff`` are not part of it).
+``EQUILIBRIUM``, ``PINV_CUTOFF``, ``ROUNDOFF``, ``NO_LENGTH``, ``TWIST_ROUNDOFF`` and ``CONDITIONING``
+of this module (the fields after ``conditioning`` are not part of it).
 
 The layers above the analyses decide zero, equality and convergence by the policies of this
 module too, one frozen dataclass each, reached through one module constant each:
@@ -80,17 +88,38 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["DEFAULT_TOLERANCES", "DISPLAY_TOLERANCES", "EQUILIBRIUM", "FEASIBILITY", "GEOMETRY_TOLERANCES",
-           "NO_LENGTH", "N_FLOATS", "OPTIMALITY", "PINV_CUTOFF", "POSITIVE", "RANK", "ROUNDOFF",
-           "SIMPLEX_TOLERANCES", "SIMULATION_TOLERANCES", "TWIST_ROUNDOFF", "DisplayTolerances",
-           "GeometryTolerances", "SimplexTolerances", "SimulationTolerances", "Tolerances"]
+__all__ = [
+    "CONDITIONING",
+    "DEFAULT_TOLERANCES",
+    "DISPLAY_TOLERANCES",
+    "EQUILIBRIUM",
+    "EXACT_CONTACTS",
+    "FEASIBILITY",
+    "GEOMETRY_TOLERANCES",
+    "NO_LENGTH",
+    "N_FLOATS",
+    "OPTIMALITY",
+    "PINV_CUTOFF",
+    "POSITIVE",
+    "RANK",
+    "ROUNDOFF",
+    "SIMPLEX_TOLERANCES",
+    "SIMULATION_TOLERANCES",
+    "TWIST_ROUNDOFF",
+    "DisplayTolerances",
+    "GeometryTolerances",
+    "SimplexTolerances",
+    "SimulationTolerances",
+    "Tolerances",
+]
 
 _FLOATS = ("rank", "feasibility", "positive", "optimality", "equilibrium", "pinv_cutoff", "roundoff", "no_length",
-           "twist_roundoff")
-RANK, FEASIBILITY, POSITIVE, OPTIMALITY, EQUILIBRIUM, PINV_CUTOFF, ROUNDOFF, NO_LENGTH, TWIST_ROUNDOFF = range(9)
+           "twist_roundoff", "conditioning")
+RANK, FEASIBILITY, POSITIVE, OPTIMALITY, EQUILIBRIUM, PINV_CUTOFF, ROUNDOFF, NO_LENGTH, TWIST_ROUNDOFF, CONDITIONING = \
+    range(10)
 #: the length of :meth:`Tolerances.as_array`
 N_FLOATS = len(_FLOATS)
-# the float fields after twist_roundoff (not in as_array), also numbers in (0, 1)
+# the float fields after conditioning (not in as_array), also numbers in (0, 1)
 _MORE_FLOATS = ("symmetry", "same_twist")
 
 
@@ -107,6 +136,7 @@ class Tolerances:
     roundoff: float = 1e-12
     no_length: float = 1e-12
     twist_roundoff: float = 1e-14
+    conditioning: float = 1e-6
     bland_after: int = 20
     iteration_base: int = 200
     iterations_per_variable: int = 50
@@ -125,19 +155,27 @@ class Tolerances:
             if isinstance(value, bool) or not isinstance(value, int) or not low <= value <= 10**6:
                 raise ValueError(f"tolerances.{name} must be an integer in [{low}, 1e6], got {value!r}")
 
-    def as_array(self) -> np.ndarray:
-        """The float tolerances as the array the compiled core takes (indices of this module).
+    def as_array(self, n_c: int = 0) -> np.ndarray:
+        """The float tolerances as the array the compiled core takes (indices of this module),
+        for a grasp of ``n_c`` contacts: above :data:`EXACT_CONTACTS` its ``CONDITIONING`` entry
+        is 0 (no exact decision: exact arithmetic would cost too much).
 
-        >>> float(DEFAULT_TOLERANCES.as_array()[RANK])
-        1e-09
+        >>> float(DEFAULT_TOLERANCES.as_array()[RANK]), float(DEFAULT_TOLERANCES.as_array(1000)[CONDITIONING])
+        (1e-09, 0.0)
         """
-        arr = _ARRAYS.get(self)
+        big = n_c > EXACT_CONTACTS
+        arr = _ARRAYS.get((self, big))
         if arr is None:
-            arr = _ARRAYS[self] = np.array([getattr(self, name) for name in _FLOATS])
+            arr = np.array([getattr(self, name) for name in _FLOATS])
+            if big:
+                arr[CONDITIONING] = 0.0
+            _ARRAYS[(self, big)] = arr
         return arr
 
 
-_ARRAYS: dict[Tolerances, np.ndarray] = {}
+_ARRAYS: dict[tuple[Tolerances, bool], np.ndarray] = {}
+#: the most contacts of a grasp whose ill-conditioned motion is decided in exact arithmetic
+EXACT_CONTACTS = 64
 
 DEFAULT_TOLERANCES = Tolerances()
 

@@ -103,3 +103,41 @@ def test_exact_degenerate_cases(engine: str) -> None:
     # a singular value just above and just below the cut
     a = np.diag([1.0, 2e-9, 0.5e-9])
     assert rank(a, 1e-9) == 2
+
+
+def _banded(seed: int) -> tuple[np.ndarray, int]:
+    """A matrix of the grasps' shapes with one singular value put in a chosen band (or none), and
+    the class :func:`~quasigrasp.core.linalg.conditioning_class` must give it."""
+    rng = np.random.default_rng(seed)
+    m = int(rng.choice([3, 6]))
+    n = int(rng.choice([2, 3, 4, 6, 8, 18]))
+    if rng.random() < 0.3:
+        m, n = n, m
+    k = min(m, n)
+    u, _ = np.linalg.qr(rng.standard_normal((m, k)))
+    v, _ = np.linalg.qr(rng.standard_normal((n, k)))
+    s = rng.uniform(0.5, 2.0, size=k)
+    band = int(rng.integers(4))  # 0: none small; 1: in [1e-9, 1e-6); 2: in (1e-12, 1e-9); 3: an exact zero
+    # (kept a decade away from each band's edges: the classes of values at an edge may differ by roundoff)
+    small = {0: 1.0, 1: 10.0 ** rng.uniform(-8, -7), 2: 10.0 ** rng.uniform(-11, -10), 3: 0.0}[band]
+    s[-1] = small * s.max()
+    expected = {0: 0, 1: 1, 2: 2, 3: 0}[band]
+    return (u * s) @ v.T * 10.0 ** rng.uniform(-3, 3), expected
+
+
+@pytest.mark.parametrize("engine", ENGINES)
+@settings(max_examples=300, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1))
+def test_conditioning_class(engine: str, seed: int) -> None:
+    """The class of the motion core's conditioning rule on both engines, and the truncated matrix:
+    the small component gone (rank one less), the rest unchanged to roundoff."""
+    a, expected = _banded(seed)
+    kind, out = _fn("conditioning_class", engine)(a, 1e-12, 1e-9, 1e-6)
+    assert kind == expected
+    if kind == 2:
+        s_a = np.linalg.svd(a, compute_uv=False)
+        s_out = np.linalg.svd(out, compute_uv=False)
+        assert s_out[-1] <= 1e-13 * s_a[0]
+        np.testing.assert_allclose(s_out[:-1], s_a[:-1], rtol=1e-12)
+    else:
+        assert out is a or np.array_equal(out, a)

@@ -1,8 +1,11 @@
 """Near-degenerate grasps (normals tilted by 1e-12 to 1e-5 rad, nearly coincident contacts,
 nearly dependent wrenches, scales from 1e-9 to 1e9): no numerical trouble reaches a user, and
-equilibrium is decided by one rule for every engine (``|W c + g| <= feasibility`` on the
-normalised rows, whatever LP solver found c). The engines still differ on 81 of 10,000 such
-grasps (the strict xfail below).
+every engine gives the same status. Equilibrium is decided by one rule for every engine
+(``|W c + g| <= feasibility`` on the normalised rows, whatever LP solver found c, and the same for a
+crushing c); singular values of W_n below the rank tolerance are dropped before any LP; and a
+grasp with a singular value between the rank tolerance and ``tolerances.conditioning`` (normals
+through nearly one point) is decided in exact arithmetic. Before these rules 81 of the 10,000
+grasps below got another status from HiGHS than from the dense simplex.
 """
 
 from __future__ import annotations
@@ -13,6 +16,7 @@ import pytest
 import quasigrasp as qg
 from quasigrasp import batch_kernels as bk
 from quasigrasp.core.jit import HAVE_NUMBA
+from quasigrasp.motion.velocity import ILL_CONDITIONED_NOTE
 
 pytestmark = pytest.mark.skipif(not HAVE_NUMBA, reason="compares the compiled engine with HiGHS")
 
@@ -67,39 +71,53 @@ def test_tilted_floor_one_answer(tilt: float) -> None:
     assert bk.predict_motion_batch(w[None], gx[None], b[None], length_scale=[length]).status_names() == [expected]
 
 
-def _statuses(n: int) -> tuple[dict[str, int], list[tuple[int, str, str]], dict[int, list[qg.Grasp]]]:
+def _statuses(n: int) -> tuple[dict[str, int], list[tuple[int, str, str]], dict[int, list[tuple[qg.Grasp, str]]],
+                             int]:
     rng = np.random.default_rng(1305)
     seen: dict[str, int] = {}
     disagreements = []
-    by_shape: dict[int, list[qg.Grasp]] = {}
+    by_shape: dict[int, list[tuple[qg.Grasp, str]]] = {}
+    decided_exactly = 0
     for k in range(n):
         g = _draw(rng)
-        fast = qg.predict_motion(g, engine="fast").status  # neither raises: no numerical trouble reaches a user
-        slow = qg.predict_motion(g, engine="highs").status
-        seen[fast.value] = seen.get(fast.value, 0) + 1
-        if fast != slow:
-            disagreements.append((k, fast.value, slow.value))
-        by_shape.setdefault(g.n_c, []).append(g)
-    return seen, disagreements, by_shape
+        fast = qg.predict_motion(g, engine="fast")  # neither raises: no numerical trouble reaches a user
+        slow = qg.predict_motion(g, engine="highs")
+        seen[fast.status.value] = seen.get(fast.status.value, 0) + 1
+        if fast.status != slow.status:
+            disagreements.append((k, fast.status.value, slow.status.value))
+        if ILL_CONDITIONED_NOTE in fast.message:
+            decided_exactly += 1
+            assert fast.exact and slow.exact and ILL_CONDITIONED_NOTE in slow.message
+        by_shape.setdefault(g.n_c, []).append((g, fast.status.value))
+    return seen, disagreements, by_shape, decided_exactly
 
 
-def test_10000_near_degenerate_grasps_never_fail() -> None:
-    seen, disagreements, by_shape = _statuses(10000)
-    # every status is drawn (most near-degenerate grasps under gravity fall: unstable)
-    assert seen["first_order_stable"] > 300 and seen["indeterminate"] > 80 and seen["infeasible"] > 80
-    assert len(disagreements) <= 100  # see the xfail below: 81 of 10,000 today
-    # the batch kernel: every grasp answered, with a status either engine gives for it
-    for grasps in by_shape.values():
-        ngs = [g.normalized() for g in grasps]
+def test_engines_agree_on_10000_near_degenerate_grasps() -> None:
+    seen, disagreements, by_shape, decided_exactly = _statuses(10000)
+    assert disagreements == []
+    # every status is drawn (most near-degenerate grasps under gravity fall: unstable); 3,797 of
+    # them (the tilted floors of three contacts, nearly dependent wrenches) are decided exactly
+    assert seen["first_order_stable"] > 300 and seen["infeasible"] > 80 and seen["unstable"] > 9000
+    assert 3000 < decided_exactly < 4500
+    # the batch kernel: the status of predict_motion for every grasp
+    for items in by_shape.values():
+        ngs = [g.normalized() for g, _ in items]
         batch = bk.predict_motion_batch(np.stack([n.wrench_matrix for n in ngs]),
                                         np.stack([n.external_wrench for n in ngs]),
                                         np.stack([n.hand_normal_velocity for n in ngs]), length_scale=np.ones(len(ngs)))
-        assert np.isin(batch.status, [0, 1, 2, 3]).all()
+        assert batch.status_names() == [status for _, status in items]
 
 
-@pytest.mark.xfail(strict=True, reason="81 of 10,000 near-degenerate grasps (normals tilted by 1e-12 to 1e-5, "
-                   "scales 1e-9 to 1e9) still get another status from HiGHS than from the dense simplex, "
-                   "mostly unstable (simplex: no equilibrium within 1e-9) against indeterminate (HiGHS finds one): "
-                   "the two engines' phase 1 judge feasibility differently; issue 13")
-def test_engines_agree_on_every_near_degenerate_grasp() -> None:
-    assert _statuses(10000)[1] == []
+def test_three_floor_contacts_one_tilted() -> None:
+    """Three floor contacts make W_n of rank 2 plus the tilt: below the rank tolerance the tilt is
+    dropped (a level floor: the box may slide, indeterminate); within the conditioning band the
+    motion is decided exactly (the tilted normal cannot push: c = 0 there, the others hold the
+    box, which may still slide: indeterminate too); beyond it, as before, on both engines."""
+    for tilt, exact in ((1e-12, False), (1e-10, False), (1e-8, True), (1e-4, False)):
+        pts = [[-1.0, 0.0], [0.0, 0.0], [1.0, 0.0]]
+        nrm = [[np.sin(tilt), np.cos(tilt)], [0.0, 1.0], [0.0, 1.0]]
+        g = qg.Grasp.planar(pts, nrm, gravity=qg.Gravity(1.0, [0, 0.5], [0, -9.81]))
+        for engine in ("fast", "highs"):
+            m = qg.predict_motion(g, engine=engine)
+            assert m.status.value == "indeterminate", (tilt, engine)
+            assert (ILL_CONDITIONED_NOTE in m.message) is exact and m.exact is exact

@@ -27,8 +27,22 @@ from numpy.typing import NDArray
 
 from .jit import interpreted, jit
 
-__all__ = ["full_rank_proved", "interpreted", "least_distance", "least_norm_on_face", "lstsq_min_norm", "max_abs",
-           "nnls", "null_space_basis", "numerical_rank", "row_norms", "svd_rows", "transposed"]
+__all__ = [
+    "conditioning_class",
+    "full_rank_proved",
+    "interpreted",
+    "least_distance",
+    "least_norm_on_face",
+    "lstsq_min_norm",
+    "max_abs",
+    "nnls",
+    "null_space_basis",
+    "numerical_rank",
+    "row_norms",
+    "svd_rows",
+    "transposed",
+    "well_conditioned_proved",
+]
 
 FloatArray = NDArray[np.float64]
 _EPS = float(np.finfo(np.float64).eps)
@@ -279,6 +293,111 @@ def numerical_rank(a: FloatArray, rtol: float) -> int:
         if v > rtol * top:
             r += 1
     return r
+
+
+def well_conditioned_unproved(a: FloatArray, high: float) -> bool:
+    """:func:`well_conditioned_proved` interpreted: never proved, so LAPACK's SVD decides."""
+    return False
+
+
+@jit(library=well_conditioned_unproved, inline=True)
+def well_conditioned_proved(a: FloatArray, high: float) -> bool:
+    """Is every singular value of ``a`` proved above ``high`` times the largest, without an SVD?
+    The Gram matrix ``G`` of the shorter side (k x k) has eigenvalues ``s_i^2``; by Cholesky,
+    ``det G = prod d_i^2``, and ``lambda_min >= det G / lambda_max^(k-1)`` with ``lambda_max <=
+    trace G`` gives ``s_min^2 / s_max^2 >= det G / trace(G)^k``: above ``2 high^2`` (a factor 2
+    for roundoff) it proves the claim. A bound, loose when several singular values are small:
+    False means only "not proved". A sixth of a Gauss-Jordan inverse's cost on a 3 x 3 Gram matrix.
+
+    >>> proved = interpreted(well_conditioned_proved)
+    >>> bool(proved(np.eye(3), 1e-6)), bool(proved(np.diag([1.0, 1e-7, 1.0]), 1e-6))
+    (True, False)
+    """
+    m, n = a.shape
+    k = min(m, n)
+    gram = np.empty((k, k))
+    trace = 0.0
+    for i in range(k):
+        for j in range(i + 1):
+            s = 0.0
+            if m <= n:
+                for t in range(n):
+                    s += a[i, t] * a[j, t]
+            else:
+                for t in range(m):
+                    s += a[t, i] * a[t, j]
+            gram[i, j] = s
+        trace += gram[i, i]
+    if trace <= 0.0:
+        return False
+    ratio = 1.0  # det G / trace^k, one factor per pivot
+    for j in range(k):  # Cholesky, the lower triangle in place
+        d = gram[j, j]
+        for t in range(j):
+            d -= gram[j, t] * gram[j, t]
+        if d <= 0.0:
+            return False
+        ratio *= d / trace
+        d = np.sqrt(d)
+        gram[j, j] = d
+        for i in range(j + 1, k):
+            s = gram[i, j]
+            for t in range(j):
+                s -= gram[i, t] * gram[j, t]
+            gram[i, j] = s / d
+    return ratio > 2.0 * high * high
+
+
+@jit
+def conditioning_class(a: FloatArray, low: float, mid: float, high: float) -> tuple[int, FloatArray]:
+    """Where the singular values of ``a`` lie, relative to the largest: ``(1, a)`` when one is in
+    ``[mid, high)`` (ill-conditioned); else ``(2, a_r)`` when some are in ``(low, mid)``, with
+    ``a_r`` the matrix without those components (the rank-deficient matrix the rank rule,
+    ``mid``, already sees); else ``(0, a)`` (values at most ``low`` are exact zeros). Class 0 is
+    first tried without an SVD
+    (:func:`well_conditioned_proved`); otherwise :func:`svd_rows` decides.
+
+    >>> cls = interpreted(conditioning_class)
+    >>> [int(cls(np.diag([1.0, d, 1.0]), 1e-12, 1e-9, 1e-6)[0]) for d in (1.0, 1e-7, 1e-10, 0.0)]
+    [0, 1, 2, 0]
+    >>> cls(np.diag([1.0, 1e-10, 1.0]), 1e-12, 1e-9, 1e-6)[1].diagonal().tolist()
+    [1.0, 0.0, 1.0]
+    """
+    m, n = a.shape
+    k = min(m, n)
+    if k == 0:
+        return 0, a
+    if well_conditioned_proved(a, high):
+        return 0, a
+    vt = np.empty((k, k))
+    sv = svd_rows(a if m <= n else transposed(a), vt)
+    top = sv.max()
+    small = False
+    for v in sv:
+        if mid * top <= v < high * top:
+            return 1, a
+        if low * top < v < mid * top:
+            small = True
+    if not small:
+        return 0, a
+    out = a.copy()
+    for j in range(k):
+        if low * top < sv[j] < mid * top:
+            if m <= n:  # a = sum_j vt[j]^T (vt[j] a): drop the j-th term
+                for t in range(n):
+                    r = 0.0
+                    for i in range(m):
+                        r += vt[j, i] * a[i, t]
+                    for i in range(m):
+                        out[i, t] -= vt[j, i] * r
+            else:  # a^T = sum_j vt[j]^T (vt[j] a^T): a = sum_j (a vt[j]^T) vt[j]
+                for i in range(m):
+                    r = 0.0
+                    for t in range(n):
+                        r += a[i, t] * vt[j, t]
+                    for t in range(n):
+                        out[i, t] -= r * vt[j, t]
+    return 2, out
 
 
 @jit

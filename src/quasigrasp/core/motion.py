@@ -26,7 +26,13 @@ optimal dual support (:func:`largest_dual_support`) and the free directions the 
 ``W_ac^T`` (eq 43).
 
 Status codes, shared by every layer (:data:`STATUS_NAMES`): ``0`` first_order_stable,
-``1`` indeterminate, ``2`` unstable, ``3`` infeasible, ``9`` numerical trouble.
+``1`` indeterminate, ``2`` unstable, ``3`` infeasible, ``9`` numerical trouble; and ``8``
+(:data:`ILL_CONDITIONED`), not an answer but a request to the layers above to decide the grasp in
+exact arithmetic: a singular value of W_n between ``rank`` and ``conditioning`` times the largest
+(normals through nearly one point) makes every floating-point decision depend on the engine's own
+tolerances. Singular values between ``roundoff`` and ``rank`` times the largest are dropped from
+W_n before anything is solved (:func:`quasigrasp.core.linalg.conditioning_class`): the rank rule
+counts them as zero, and so do the LPs, on every engine.
 """
 
 from __future__ import annotations
@@ -37,6 +43,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..tolerances import (
+    CONDITIONING,
     DEFAULT_TOLERANCES,
     EQUILIBRIUM,
     FEASIBILITY,
@@ -48,7 +55,7 @@ from ..tolerances import (
     TWIST_ROUNDOFF,
 )
 from .jit import interpreted, jit, prange
-from .linalg import least_norm_on_face, null_space_basis, numerical_rank
+from .linalg import conditioning_class, least_norm_on_face, null_space_basis, numerical_rank
 from .lp import (
     INFEASIBLE,
     OPTIMAL,
@@ -69,6 +76,7 @@ from .scaling import scale_problem, twist_to_physical
 
 __all__ = [
     "FIRST_ORDER_STABLE",
+    "ILL_CONDITIONED",
     "INDETERMINATE",
     "INFEASIBLE_MOTION",
     "NUMERICAL_TROUBLE",
@@ -105,6 +113,9 @@ FIRST_ORDER_STABLE = 0
 INDETERMINATE = 1
 UNSTABLE = 2
 INFEASIBLE_MOTION = 3
+#: not an answer: the grasp is ill-conditioned (``tolerances.conditioning``), and the layers above
+#: decide its motion in exact arithmetic (:mod:`quasigrasp.exact`); never reported
+ILL_CONDITIONED = 8
 NUMERICAL_TROUBLE = 9
 STATUS_NAMES: dict[int, str] = {
     FIRST_ORDER_STABLE: "first_order_stable",
@@ -426,12 +437,16 @@ def certificate_lp(c: FloatArray, a: FloatArray, rl: FloatArray, ru: FloatArray,
 
 
 @jit(inline=True)
-def crushes(w: FloatArray, b: FloatArray, tiny: float, ws: tuple[Any, ...], out: FloatArray) -> tuple[int, bool]:
+def crushes(w: FloatArray, b: FloatArray, tiny: float, tol_feas: float, ws: tuple[Any, ...], out: FloatArray
+            ) -> tuple[int, bool]:
     """:func:`certificate_lp` of the crushing LP (:func:`crushing_lp_into`, in the workspace's
-    spare buffers): ``(status, some c crushes the object by more than tiny)``, that c into ``out``."""
+    spare buffers): ``(status, some c crushes the object by more than tiny)``, that c into ``out``.
+    The c must balance, ``|W c| <= tol_feas`` row by row: the rule of :func:`in_equilibrium`,
+    whatever the engine's own tolerance (HiGHS accepts rows to 1e-7)."""
     cc, crl, cru, ccl, ccu = spare(ws, WS_C), spare(ws, WS_RL), spare(ws, WS_RU), spare(ws, WS_CL), spare(ws, WS_CU)
     crushing_lp_into(w, b, cc, crl, cru, ccl, ccu)
-    return certificate_lp(cc, w, crl, cru, ccl, ccu, tiny, ws, out)
+    st, found = certificate_lp(cc, w, crl, cru, ccl, ccu, tiny, ws, out)
+    return st, found and in_equilibrium(w, crl, out, tol_feas)  # crl: the zero right-hand side
 
 
 @jit
@@ -461,18 +476,23 @@ def motion_one(w: FloatArray, g: FloatArray, b: FloatArray, r_factor: FloatArray
     # the force formulation in the workspace's spare buffers (no allocation per grasp)
     fc, frl, fru, fcl, fcu = spare(ws, WS_C), spare(ws, WS_RL), spare(ws, WS_RU), spare(ws, WS_CL), spare(ws, WS_CU)
     c_lp, y_rows, z_cols = spare(ws, WS_X), spare(ws, WS_Y), spare(ws, WS_Z)
+    if tols[CONDITIONING] > 0.0:
+        kind, w = conditioning_class(w, tols[ROUNDOFF], tol_rank, tols[CONDITIONING])
+        if kind == 1:
+            return ILL_CONDITIONED  # the layers above decide it in exact arithmetic, whatever the engine
+        # kind 2: singular values below the rank tolerance dropped: every engine solves the W the rank rule sees
     force_formulation_into(w, g, b, fc, frl, fru, fcl, fcu)
     st = lp_solve(fc, w, frl, fru, fcl, fcu, c_lp, y_rows, z_cols, ws)
     if st == OPTIMAL and not in_equilibrium(w, g, c_lp, tol_feas):
         st = INFEASIBLE  # one rule for every engine: HiGHS accepts rows to its own 1e-7
     if st == UNBOUNDED:
         if extras:
-            info[INFO_CERTIFICATE] = crushes(w, b, tols[ROUNDOFF], ws, cert[n_q:])[1]
+            info[INFO_CERTIFICATE] = crushes(w, b, tols[ROUNDOFF], tol_feas, ws, cert[n_q:])[1]
         return INFEASIBLE_MOTION
     if st == INFEASIBLE:
         crushing = False
         if not cannot_crush(b, tol_pos):
-            st2, crushing = crushes(w, b, tol_pos, ws, cert[n_q:])
+            st2, crushing = crushes(w, b, tol_pos, tol_feas, ws, cert[n_q:])
             if st2 != OPTIMAL:
                 return NUMERICAL_TROUBLE
         if crushing:

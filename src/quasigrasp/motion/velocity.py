@@ -163,7 +163,7 @@ def run_core_motion(grasp: Grasp, ng: NormalizedGrasp, r_factor: FloatArray, eng
     bout = np.empty(2 * n_c, dtype=np.bool_)
     info = np.empty(core.INFO_SIZE, dtype=np.int64)
     status = run_core(core.motion_single, engine, ng.wrench_matrix, ng.external_wrench, ng.hand_normal_velocity,
-                      r_factor, grasp.tolerances.as_array(), extras, tie_break_lp, ng.twist_map, ng.velocity_scale,
+                      r_factor, grasp.tolerances.as_array(n_c), extras, tie_break_lp, ng.twist_map, ng.velocity_scale,
                       ng.force_scale, *_physical(grasp, ng), fout, bout, info, trouble=(core.NUMERICAL_TROUBLE,))
     return int(status), fout, bout, info
 
@@ -200,11 +200,17 @@ def predict_motion(grasp: Grasp, engine: str = "auto", tie_break: str = "auto", 
     certain (``exact_certificate.free_direction`` slides it sideways).
     """
     grasp = as_grasp(grasp)
-    floating = _with_borderline(grasp, _predict_float(grasp, engine, tie_break))
+    floating = _predict_float(grasp, engine, tie_break)
+    if floating is None:  # ill-conditioned: exact arithmetic decides, whatever the engine
+        return _exact_predict_motion(grasp, engine, None)
+    floating = _with_borderline(grasp, floating)
     return _exact_predict_motion(grasp, engine, floating) if exact else floating
 
 
-def _predict_float(grasp: Grasp, engine: str, tie_break: str) -> MotionResult:
+def _predict_float(grasp: Grasp, engine: str, tie_break: str) -> MotionResult | None:
+    """The floating-point answer; None for an ill-conditioned grasp (``tolerances.conditioning``:
+    a singular value of the normalised W between roundoff and ``conditioning`` times the largest),
+    whose answer would depend on the engine's own tolerances."""
     if tie_break not in ("auto", "kinetic_energy", "norm", "lp"):
         raise GraspInputError("tie_break", f"expected auto, kinetic_energy, norm or lp, got {tie_break!r}")
     grasp = as_grasp(grasp)
@@ -216,6 +222,8 @@ def _predict_float(grasp: Grasp, engine: str, tie_break: str) -> MotionResult:
     info = info_arr.tolist()
     k = 2 * n_q + n_c  # fout: q_dot, q_lp, forces | free (n_q x n_q) | falling twist, crushing | 3 powers
     tail = k + n_q * n_q
+    if code == core.ILL_CONDITIONED:
+        return None
     if code == core.NUMERICAL_TROUBLE:
         raise RuntimeError("motion: the LP engines met numerical trouble on this grasp")
     if code == core.INFEASIBLE_MOTION:
@@ -262,6 +270,17 @@ def _predict_float(grasp: Grasp, engine: str, tie_break: str) -> MotionResult:
     )
 
 
+def exact_motion(grasp: Grasp, engine: str = "auto") -> MotionResult:
+    """The motion of an ill-conditioned grasp as :func:`predict_motion` gives it: decided in exact
+    arithmetic, with no floating-point answer to compare (the batch kernels' rows of such grasps)."""
+    return _exact_predict_motion(as_grasp(grasp), engine, None)
+
+
+#: the note of a motion decided in exact arithmetic because the grasp is ill-conditioned
+ILL_CONDITIONED_NOTE = ("decided in exact arithmetic: the wrench matrix nearly loses rank (tolerances.conditioning), "
+                        "where floating-point engines disagree")
+
+
 def _with_borderline(grasp: Grasp, result: MotionResult) -> MotionResult:
     """``result`` marked borderline when its status was decided within tolerance of a boundary:
     an indeterminate velocity (always), a first-order stable one whose smallest active force
@@ -296,17 +315,23 @@ def _unit(values: tuple[Fraction, ...] | list[Fraction]) -> FloatArray:
     return v / norm if norm > 0 else v
 
 
-def _exact_predict_motion(grasp: Grasp, engine: str, floating: MotionResult) -> MotionResult:
-    """:func:`predict_motion` with ``exact=True`` (:func:`quasigrasp.exact.motion.exact_motion`)."""
+def _exact_predict_motion(grasp: Grasp, engine: str, floating: MotionResult | None) -> MotionResult:
+    """:func:`predict_motion` with ``exact=True`` (:func:`quasigrasp.exact.motion.exact_motion`), or
+    of an ill-conditioned grasp (``floating`` None)."""
     from ..exact.data import exact_problem
     from ..exact.motion import exact_motion
 
     p = exact_problem(grasp)
     ex = exact_motion(p, resolve_engine(engine))
     status = MotionStatus(ex.status)
-    base = floating if floating.status is status else MotionResult(status, None, None, None)
-    differs = "" if floating.status is status else (
-        f"; the floating-point answer, deciding by tolerances, is {floating.status.value}")
+    if floating is None:
+        falling = _falling(grasp) if status is MotionStatus.UNSTABLE else None
+        base = MotionResult(status, None, None, None, falling_acceleration=falling)
+        differs = f"; {ILL_CONDITIONED_NOTE}"
+    else:
+        base = floating if floating.status is status else MotionResult(status, None, None, None)
+        differs = "" if floating.status is status else (
+            f"; the floating-point answer, deciding by tolerances, is {floating.status.value}")
     reset = {"velocity_tie_break": None, "power": None, "hand_power": None, "power_residual": None,
              "active_contacts": (), "tight_contacts": (), "free_directions": None, "free_dimension": None,
              "corollary_5_2": None, "active_contacts_independent": None, "unstable_twist": None,
