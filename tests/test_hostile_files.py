@@ -138,6 +138,28 @@ def test_long_unknown_key_cut(tmp_path: Path, capsys: pytest.CaptureFixture[str]
     assert len(line) < 600
 
 
+@pytest.mark.parametrize(("key", "field"), [("", "''"), ("a\nb", "'a\\nb'"), (" ", "' '"), ("\t", "'\\t'")])
+def test_empty_or_multiline_key_named_on_one_line(tmp_path: Path, capsys: pytest.CaptureFixture[str], key: str,
+                                                  field: str) -> None:
+    """A top-level or nested key that is empty, blank or holds a newline is quoted: the field name is
+    never empty and the message stays one line."""
+    p = tmp_path / "g.json"
+    p.write_text(json.dumps({**GOOD, key: 1}))
+    code, out, err = run(["analyze", str(p)], capsys)
+    assert (code, out) == (2, "")
+    assert err.count("\n") == 1
+    assert err.startswith(f"quasigrasp: error: {field}: unknown key (allowed: ")
+    nested = {**GOOD, "contacts": [{**GOOD["contacts"][0], key: 1}, *GOOD["contacts"][1:]]}
+    with pytest.raises(GraspInputError) as info:
+        load_grasp(_write(tmp_path / "n.json", nested))
+    assert info.value.field == f"contacts[0].{field}"
+
+
+def _write(path: Path, obj: object) -> str:
+    path.write_text(json.dumps(obj))
+    return str(path)
+
+
 def test_plot_existing_output(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     pytest.importorskip("matplotlib")
     out = tmp_path / "existing.png"

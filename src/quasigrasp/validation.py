@@ -301,7 +301,16 @@ def as_positive_number(value: Any, field: str) -> float:
 def check_keys(
     mapping: Any, field: str, allowed: set[str], required: set[str] = frozenset()  # type: ignore[assignment]
 ) -> Mapping[str, Any]:
-    """A mapping with no unknown keys and all required ones."""
+    """A mapping with no unknown keys and all required ones. An unknown key is named as given, or
+    quoted when it is empty, blank or not printable (one line, never an empty field name).
+
+    >>> check_keys({"": 1}, "", {"a"})
+    Traceback (most recent call last):
+    quasigrasp.validation.GraspInputError: '': unknown key (allowed: a)
+    >>> check_keys({"x\\ny": 1}, "hand", {"a"})
+    Traceback (most recent call last):
+    quasigrasp.validation.GraspInputError: hand.'x\\ny': unknown key (allowed: a)
+    """
     if not isinstance(mapping, Mapping):
         raise GraspInputError(field or "grasp", f"expected an object, got {type(mapping).__name__}")
     for key in mapping:
@@ -309,7 +318,8 @@ def check_keys(
             raise GraspInputError(field or "grasp", f"keys must be strings, got {clip(repr(key))}")
         if key not in allowed:
             hint = ", ".join(sorted(allowed))
-            name = f"{field}.{clip(key)}" if field else clip(key)
+            shown = clip(key if key.isprintable() and key.strip() else repr(key))  # "" or "a\nb": quoted, one line
+            name = f"{field}.{shown}" if field else shown
             raise GraspInputError(name, f"unknown key (allowed: {hint})")
     for key in sorted(required):
         if key not in mapping:
