@@ -15,7 +15,8 @@ import pytest
 
 import quasigrasp as qg
 from quasigrasp import batch_kernels as bk
-from quasigrasp.core.jit import HAVE_NUMBA
+from quasigrasp.core.jit import HAVE_NUMBA, interpreted
+from quasigrasp.core.linalg import conditioning_class
 from quasigrasp.motion.velocity import ILL_CONDITIONED_NOTE
 
 pytestmark = pytest.mark.skipif(not HAVE_NUMBA, reason="compares the compiled engine with HiGHS")
@@ -121,3 +122,22 @@ def test_three_floor_contacts_one_tilted() -> None:
             m = qg.predict_motion(g, engine=engine)
             assert m.status.value == "indeterminate", (tilt, engine)
             assert (ILL_CONDITIONED_NOTE in m.message) is exact and m.exact is exact
+
+
+def test_classical_approach_agrees_where_well_conditioned() -> None:
+    """The paper's classical approach (enumerating maintained and breaking contacts, in floating
+    point, with neither rule above) gives the core's status on every draw whose W_n has no singular
+    value between roundoff and ``conditioning`` times the largest (2,423 of the 10,000); inside
+    that band it decides by its own tolerances, as the engines did before."""
+    rng = np.random.default_rng(1305)
+    compared = 0
+    for _ in range(10000):
+        g = _draw(rng)
+        tol = g.tolerances
+        kind, _ = interpreted(conditioning_class)(g.normalized().wrench_matrix, tol.roundoff, tol.rank,
+                                                  tol.conditioning)
+        if kind:
+            continue
+        compared += 1
+        assert qg.classical_motion(g).status is qg.predict_motion(g, engine="fast").status
+    assert compared > 2000
