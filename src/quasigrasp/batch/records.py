@@ -13,13 +13,14 @@ or ``{"index": i, "ok": false, "error": "field: problem"}``.
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Iterator, Sequence
+from collections.abc import Callable, Iterable, Iterator, Sequence
 from typing import Any
 
 import numpy as np
 
 from .. import batch_kernels as bk
 from ..analysis import analyze
+from ..closure.size import COMPILED_UP_TO, check_contacts
 from ..files.batch_output import ResultBlock, merge_results
 from ..files.grasp_columns import ContactColumns, columns_from_records, finish_groups
 from ..files.grasp_file import grasp_from_dict
@@ -28,11 +29,15 @@ from ..motion import predict_motion
 from ..tolerances import DEFAULT_TOLERANCES
 from ..validation import GraspInputError
 
-__all__ = ["analyze_columns", "analyze_records", "analyze_records_fast", "error_result", "kernel_arrays"]
+__all__ = ["analyze_columns", "analyze_records", "analyze_records_fast", "error_result", "kernel_arrays", "over_size"]
 
 #: the sections the compiled kernels answer (``--fast``)
 FAST_SECTIONS = ("form_closure", "strong_force_closure", "closure", "motion")
 _ALWAYS = ("index", "ok", "n_q", "n_c", "engine")
+
+#: told before each unit of kernel work (a shape group, or one grasp) the indices of its records, and
+#: handed the blocks and results finished so far (the supervised runs of ``--record-timeout``)
+Watch = Callable[[Sequence[int] | np.ndarray, list[ResultBlock], dict[int, dict]], None]
 
 
 def error_result(index: int, exc: BaseException, where: dict[str, int] | None = None) -> dict[str, Any]:
@@ -48,16 +53,17 @@ def error_result(index: int, exc: BaseException, where: dict[str, int] | None = 
 
 
 def analyze_records(records: Iterable[Any], engine: str = "highs", sections: tuple[str, ...] = (),
-                    start: int = 0) -> Iterator[dict]:
+                    start: int = 0, max_contacts: int | None = None) -> Iterator[dict]:
     """Analyse each record; errors become records with ``ok: false`` (never raised). Indices
-    count from ``start``."""
+    count from ``start``; a grasp of more than ``max_contacts`` contacts is refused
+    (``contacts: ... exceed max_contacts ...``, :func:`~quasigrasp.closure.size.check_contacts`)."""
     for index, record in enumerate(records, start=start):
         if isinstance(record, BaseException):
             yield error_result(index, record)
             continue
         try:
             grasp = record if isinstance(record, Grasp) else grasp_from_dict(record)
-            result = analyze(grasp, engine=engine).to_dict()
+            result = analyze(grasp, engine=engine, max_contacts=max_contacts).to_dict()
         except Exception as exc:  # one record's failure must not lose the others: report it
             yield error_result(index, exc)
             continue
@@ -71,7 +77,7 @@ def analyze_records(records: Iterable[Any], engine: str = "highs", sections: tup
 
 
 def analyze_records_fast(records: Sequence[Any] | Iterable[Any], sections: tuple[str, ...] = (),
-                         start: int = 0) -> list[dict]:
+                         start: int = 0, max_contacts: int | None = None) -> list[dict]:
     """The core keys (closure and motion) for every record, through the compiled batch kernels.
 
     Plain contact-form records are checked and stacked per shape (n_q, n_c) at once
@@ -89,7 +95,8 @@ def analyze_records_fast(records: Sequence[Any] | Iterable[Any], sections: tuple
     :func:`~quasigrasp.analysis.closure_type`: "none" where no compressive forces balance g_ext)
     and ``motion`` (status, object_velocity, contact_forces, contact_modes), in input order. A
     grasp's answer does not depend on the other records (a shape group whose kernels fail is halved
-    until the grasps at fault are found; they get the full analysis).
+    until the grasps at fault are found; they get the full analysis). A grasp of more than
+    ``max_contacts`` contacts is an error record (:func:`over_size`), and reaches no kernel.
     """
     records = records if isinstance(records, Sequence) else list(records)
     groups, slow = columns_from_records(records, start=start)
@@ -103,9 +110,47 @@ def analyze_records_fast(records: Sequence[Any] | Iterable[Any], sections: tuple
             objects.append((start + k, record if isinstance(record, Grasp) else grasp_from_dict(record)))
         except Exception as exc:  # never lose the other records
             out[start + k] = error_result(start + k, exc)
-    blocks, more = analyze_columns(groups, objects, sections)
+    groups, objects, refused = over_size(groups, objects, max_contacts)
+    for i, exc in refused:
+        out[i] = error_result(i, exc)
+    blocks, more = analyze_columns(groups, objects, sections, max_contacts)
     out.update(more)
     return merge_results(blocks, out)
+
+
+def over_size(groups: list[ContactColumns], objects: list[tuple[int, Grasp]], max_contacts: int | None = None
+              ) -> tuple[list[ContactColumns], list[tuple[int, Grasp]], list[tuple[int, GraspInputError]]]:
+    """``(groups, objects, refused)``: the grasps of more contacts than ``max_contacts`` (default
+    :data:`~quasigrasp.closure.size.MAX_CONTACTS`) taken out before any kernel sees them, each with its
+    index and the error of :func:`~quasigrasp.closure.size.check_contacts` (checked once per number of
+    contacts: nothing per grasp for the columns)."""
+    errors: dict[int, GraspInputError | None] = {}
+
+    def refusal(n_c: int) -> GraspInputError | None:
+        if n_c not in errors:
+            try:
+                check_contacts(n_c, max_contacts)
+                errors[n_c] = None
+            except GraspInputError as exc:
+                errors[n_c] = exc
+        return errors[n_c]
+
+    refused: list[tuple[int, GraspInputError]] = []
+    kept: list[ContactColumns] = []
+    for c in groups:
+        exc = refusal(c.n_c)
+        if exc is None:
+            kept.append(c)
+        else:
+            refused.extend((i, exc) for i in c.index.tolist())
+    fit: list[tuple[int, Grasp]] = []
+    for index, grasp in objects:
+        exc = refusal(grasp.n_c)
+        if exc is None:
+            fit.append((index, grasp))
+        else:
+            refused.append((index, exc))
+    return kept, fit, refused
 
 
 # ------------------------------------------------------------------------------ the columns
@@ -227,10 +272,12 @@ class _Rows:
 
 
 def analyze_columns(groups: list[ContactColumns], objects: list[tuple[int, Grasp]],
-                    sections: tuple[str, ...] = ()) -> tuple[list[ResultBlock], dict[int, dict]]:
+                    sections: tuple[str, ...] = (), max_contacts: int | None = None,
+                    watch: Watch | None = None) -> tuple[list[ResultBlock], dict[int, dict]]:
     """The ``--fast`` results of checked columns and of Grasp objects: blocks of arrays, one per
     shape (or part of one), and dictionaries (index -> result) for the grasps the kernels could not
-    take, which got the full analysis."""
+    take, which got the full analysis (with ``max_contacts``; the callers take the grasps over it
+    out first, :func:`over_size`). ``watch``: told of each unit of work before it starts (:data:`Watch`)."""
     stacks: dict[tuple[int, int], _Stack] = {}
     for c in finish_groups(groups):
         stacks.setdefault((c.n_q, c.n_c), _Stack()).add_columns(c)
@@ -238,6 +285,7 @@ def analyze_columns(groups: list[ContactColumns], objects: list[tuple[int, Grasp
     for index, grasp in objects:
         by_shape.setdefault((grasp.n_q, grasp.n_c), []).append((index, grasp))
     out: dict[int, dict] = {}
+    blocks: list[ResultBlock] = []
     for key, items in by_shape.items():
         try:
             stacks.setdefault(key, _Stack()).add_grasps(items)
@@ -245,17 +293,21 @@ def analyze_columns(groups: list[ContactColumns], objects: list[tuple[int, Grasp
             odd = _Stack()
             odd.grasp_of.append([g for _, g in items])
             odd.index.append(np.array([i for i, _ in items], dtype=np.int64))
-            _one_by_one(odd, sections, out)
-    blocks: list[ResultBlock] = []
-    for stack in stacks.values():
-        _fast_or_halves(stack, sections, blocks, out)
+            _one_by_one(odd, sections, out, blocks, max_contacts, watch)
+    for (_, n_c), stack in stacks.items():
+        if n_c > COMPILED_UP_TO:  # the dense kernels grow as n_c^2: big grasps go one by one to HiGHS, sparse
+            _one_by_one(stack, sections, out, blocks, max_contacts, watch)
+        else:
+            _fast_or_halves(stack, sections, blocks, out, max_contacts, watch)
     return blocks, out
 
 
 def _fast_or_halves(stack: _Stack | _Rows, sections: tuple[str, ...], blocks: list[ResultBlock],
-                    out: dict[int, dict]) -> None:
+                    out: dict[int, dict], max_contacts: int | None = None, watch: Watch | None = None) -> None:
     """The kernels on a stack; should they fail, on each half, down to single grasps, which then get
     the full analysis: a grasp's answer never depends on the others in its chunk."""
+    if watch is not None:
+        watch(stack.all_index(), blocks, out)
     try:
         _fast_stack(stack, sections, blocks)
         return
@@ -263,18 +315,22 @@ def _fast_or_halves(stack: _Stack | _Rows, sections: tuple[str, ...], blocks: li
         pass
     n = len(stack.all_index())
     if n <= 1:
-        _one_by_one(stack, sections, out)
+        _one_by_one(stack, sections, out, blocks, max_contacts, watch)
         return
     for rows in (np.arange(n // 2), np.arange(n // 2, n)):
-        _fast_or_halves(_Rows(stack, rows), sections, blocks, out)
+        _fast_or_halves(_Rows(stack, rows), sections, blocks, out, max_contacts, watch)
 
 
-def _one_by_one(stack: _Stack | _Rows, sections: tuple[str, ...], out: dict[int, dict]) -> None:
+def _one_by_one(stack: _Stack | _Rows, sections: tuple[str, ...], out: dict[int, dict],
+                blocks: list[ResultBlock], max_contacts: int | None = None, watch: Watch | None = None) -> None:
+    """The full analysis of each grasp of a stack (its core keys, as the kernels give them)."""
     index = stack.all_index().tolist()
     for k, i in enumerate(index):
+        if watch is not None:
+            watch([i], blocks, out)
         try:
             grasp = stack.grasp(k)
-            full = analyze(grasp).to_dict()
+            full = analyze(grasp, max_contacts=max_contacts).to_dict()
             result = {"index": i, "ok": True, "n_q": grasp.n_q, "n_c": grasp.n_c,
                       **{key: full[key] for key in FAST_SECTIONS}, "engine": "highs"}
             if sections:

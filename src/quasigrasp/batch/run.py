@@ -1,8 +1,9 @@
 """Batch analysis of a whole file, a chunk at a time: streaming, resumable, in parallel.
 
 :func:`analyze_file` reads INPUT (JSON lines, a JSON list, Parquet, or stdin) in chunks of
-``chunk_size`` records, analyses each chunk (:func:`run_task`: in this process, in ``workers``
-local processes, or on a Dask cluster) and writes the results in record order, a whole chunk at a
+``chunk_size`` records, analyses each chunk (:func:`run_task`, :mod:`quasigrasp.batch.chunk`: in this
+process, in ``workers`` local processes, or on a Dask cluster; with a ``record_timeout``, in supervised
+child processes, :mod:`quasigrasp.batch.supervise`) and writes the results in record order, a whole chunk at a
 time (:mod:`quasigrasp.files.batch_output`): memory does not grow with the number of records, and
 an interrupted run with an OUTPUT file goes on where it stopped with ``resume=True``. SIGTERM and
 SIGINT stop it cleanly after the chunks under way (the summary says so). The results do not
@@ -16,7 +17,8 @@ from __future__ import annotations
 
 import collections
 import contextlib
-import gc
+import math
+import numbers
 import os
 import signal
 import sys
@@ -27,52 +29,32 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from ..files.batch_output import ResultBlock, encode_results, open_output
-from ..files.batch_records import RawRecords, open_batch_source, parse_chunk, parse_exact
+from ..closure import size
+from ..files.batch_output import encode_results, open_output
+from ..files.batch_records import open_batch_source, parse_chunk, parse_exact
 from ..files.examples import resolve_input
 from ..files.grasp_columns import columns_from_records
-from ..files.grasp_file import grasp_from_dict
 from ..validation import GraspInputError
-from .records import analyze_columns, analyze_records, error_result
+from .chunk import Options, Task, _collector_paused, _warm_kernels, analyze_raw, analyze_table, analyze_task, run_task
+from .records import error_result
 
-__all__ = ["DEFAULT_CHUNK", "BatchSummary", "Options", "Task", "analyze_file", "analyze_partition", "convert_file",
-           "run_task"]
+__all__ = ["DEFAULT_CHUNK", "BatchSummary", "Options", "Task", "analyze_file", "analyze_partition", "analyze_raw",
+           "analyze_table", "analyze_task", "convert_file", "run_task"]
 
 #: records per chunk: the unit of work, of memory and of what a crash can lose
 DEFAULT_CHUNK = 10_000
 
 
-@dataclass(frozen=True)
-class Options:
-    """What to compute: ``fast`` (the compiled kernels' core keys) or the full analysis on ``engine``,
-    keeping only ``sections`` (all when empty)."""
-
-    fast: bool = False
-    sections: tuple[str, ...] = ()
-    engine: str = "highs"
-
-
-@dataclass
-class Task:
-    """One chunk of work: records ``start`` .. ``start + count - 1``; JSON records as their raw
-    text (``rows``, ``raws``), Parquet ones read where the task runs (``path``)."""
-
-    start: int
-    count: int
-    kind: str  # "lines", "list" or "parquet"
-    rows: list[int] | None = None
-    raws: list[Any] | None = None
-    path: str | None = None
-
-
 @dataclass
 class BatchSummary:
     """What a run did: ``records`` in OUTPUT (or printed), ``computed`` by this run, ``bad`` ones
-    among all, wall ``seconds``; ``stopped`` the signal's name when one stopped it."""
+    among all (``timed_out`` of them over ``record_timeout`` in this run), wall ``seconds``;
+    ``stopped`` the signal's name when one stopped it."""
 
     records: int = 0
     computed: int = 0
     bad: int = 0
+    timed_out: int = 0
     seconds: float = 0.0
     stopped: str | None = None
     output: str | None = None
@@ -85,124 +67,12 @@ class BatchSummary:
         return self.computed / self.seconds if self.seconds > 0 else 0.0
 
 
-# ------------------------------------------------------------------------------ one chunk
-_SOURCES: dict[str, Any] = {}
-
-
-def _parquet_source(path: str) -> Any:
-    """A Parquet source per process and file (its last row group kept: consecutive tasks read it once)."""
-    from ..files.parquet import ParquetSource
-
-    src = _SOURCES.get(path)
-    if src is None:
-        for old in _SOURCES.values():
-            old.close()
-        _SOURCES.clear()
-        src = _SOURCES[path] = ParquetSource(path)
-    return src
-
-
-@contextlib.contextmanager
-def _collector_paused() -> Iterator[None]:
-    """The garbage collector off: parsed records hold no cycles, and its walks over them doubled the
-    time of the parse."""
-    was = gc.isenabled()
-    gc.disable()
-    try:
-        yield
-    finally:
-        if was:
-            gc.enable()
-
-
-def analyze_task(task: Task, options: Options) -> tuple[list[ResultBlock], dict[int, dict], list[int]]:
-    """The results of one chunk: blocks of arrays (``--fast``) and dictionaries (index -> result), and
-    each record's line or row."""
-    with _collector_paused():
-        if task.kind == "parquet":
-            assert task.path is not None
-            table = _parquet_source(task.path).read_range(task.start, task.count)
-            return analyze_table(table, task.start, options)
-        assert task.rows is not None and task.raws is not None
-        return analyze_raw(RawRecords(task.start, task.rows, task.raws, task.kind), options)
-
-
-def run_task(task: Task, options: Options, encoding: str) -> tuple[Any, int, int]:
-    """One chunk analysed and encoded for its output (:func:`~quasigrasp.files.batch_output.encode_results`):
-    ``(payload, records, bad records)``. What workers run."""
-    blocks, others, rows = analyze_task(task, options)
-    bad = sum(1 for r in others.values() if not r["ok"])
-    return encode_results(encoding, blocks, others, task.start, rows), len(rows), bad
-
-
-def analyze_raw(chunk: RawRecords, options: Options) -> tuple[list[ResultBlock], dict[int, dict], list[int]]:
-    """The results of a chunk of JSON records (see :func:`analyze_task`)."""
-    lines = chunk.kind == "lines"
-
-    def where(k: int) -> dict[str, int] | None:
-        return {"line": chunk.rows[k]} if lines else None
-
-    if not options.fast:
-        objs, _ = parse_chunk(chunk, fast=False)
-        out = list(analyze_records(objs, options.engine, options.sections, start=chunk.start))
-        for k, r in enumerate(out):
-            if not r["ok"] and lines:
-                r["line"] = chunk.rows[k]
-        return [], {r["index"]: r for r in out}, chunk.rows
-    objs, colons = parse_chunk(chunk)
-    groups, slow = columns_from_records(objs, start=chunk.start, colons=colons)
-    results: dict[int, dict] = {}
-    objects = []
-    for k in slow:
-        index = chunk.start + k
-        try:
-            record = objs[k]
-            if isinstance(record, GraspInputError):
-                raise record
-            if colons[k] >= 0:  # read by orjson: the standard parser has the last word
-                record = parse_exact(chunk.kind, chunk.rows[k], chunk.raws[k])
-            objects.append((index, grasp_from_dict(record)))
-        except Exception as exc:  # never lose the other records
-            results[index] = error_result(index, exc, where(k))
-    blocks, more = analyze_columns(groups, objects, options.sections)
-    results.update(more)
-    return blocks, results, chunk.rows
-
-
-def analyze_table(table: Any, start: int, options: Options) -> tuple[list[ResultBlock], dict[int, dict], list[int]]:
-    """The results of a chunk of Parquet rows (a pyarrow table of the grasp schema; record ``k``
-    has index ``start + k``)."""
-    from ..files.parquet import columns_from_arrow, row_to_dict
-
-    n = table.num_rows
-    rows = list(range(start, start + n))
-    if not options.fast:
-        records: list[Any] = []
-        for k in range(n):
-            try:
-                records.append(row_to_dict(table, k))
-            except GraspInputError as exc:
-                records.append(exc)
-        return [], {r["index"]: r for r in analyze_records(records, options.engine, options.sections, start=start)}, \
-            rows
-    groups, slow = columns_from_arrow(table, start)
-    results: dict[int, dict] = {}
-    objects = []
-    for k in slow:
-        try:
-            objects.append((start + k, grasp_from_dict(row_to_dict(table, k))))
-        except Exception as exc:
-            results[start + k] = error_result(start + k, exc)
-    blocks, more = analyze_columns(groups, objects, options.sections)
-    results.update(more)
-    return blocks, results, rows
-
-
 def analyze_partition(partition: Any, start: int = 0, *, fast: bool = True, sections: tuple[str, ...] = (),
-                      engine: str = "highs") -> Any:
+                      engine: str = "highs", max_contacts: int | None = None) -> Any:
     """The results of one partition of grasps (a pandas DataFrame, or a pyarrow Table or RecordBatch,
     with the columns of ``quasigrasp batch --schema``), as the same kind of frame with the result
-    columns of the Parquet output (indices from ``start``). For Dask::
+    columns of the Parquet output (indices from ``start``; a grasp of more than ``max_contacts``
+    contacts is an error row). For Dask::
 
         import dask.dataframe as dd
         from quasigrasp.batch import analyze_partition, result_meta
@@ -215,7 +85,7 @@ def analyze_partition(partition: Any, start: int = 0, *, fast: bool = True, sect
     table = pa.Table.from_pandas(partition, preserve_index=False) if pandas_in else partition
     if isinstance(table, pa.RecordBatch):
         table = pa.Table.from_batches([table])
-    blocks, others, rows = analyze_table(table, start, Options(fast, tuple(sections), engine))
+    blocks, others, rows = analyze_table(table, start, Options(fast, tuple(sections), engine, max_contacts))
     out = encode_results("parquet", blocks, others, start, rows)
     return out.to_pandas() if pandas_in else out
 
@@ -240,20 +110,6 @@ class _Serial:
 
     def close(self) -> None:
         pass
-
-
-def _warm_kernels() -> None:
-    """Load the three batch kernels (from numba's cache) with one tiny call each."""
-    import numpy as np
-
-    from .. import batch_kernels as bk
-
-    w = np.array([[[0.0, 0.0, 1.0], [1.0, 1.0, 0.0], [0.0, 1.0, -0.5]]])
-    g, b, length = np.array([[-0.5, -1.0, -0.5]]), np.zeros((1, 3)), np.ones(1)
-    with contextlib.suppress(Exception):
-        bk.predict_motion_batch(w, g, b, length_scale=length)
-        bk.form_closure_batch(w, length_scale=length)
-        bk.strong_force_closure_batch(w, g, length_scale=length)
 
 
 def _worker_init() -> None:
@@ -401,6 +257,8 @@ class _Progress:
 def _run_record(input_path: str, options: Options) -> dict[str, Any]:
     run: dict[str, Any] = {"input": input_path, "fast": options.fast, "sections": sorted(options.sections),
                            "engine": "fast" if options.fast else options.engine}
+    if options.max_contacts is not None and options.max_contacts != size.MAX_CONTACTS:
+        run["max_contacts"] = options.max_contacts  # (the default is left out: older runs resume)
     if input_path != "-":
         st = os.stat(input_path)
         run.update(input=str(Path(input_path).resolve()), size=st.st_size, mtime_ns=st.st_mtime_ns)
@@ -414,6 +272,7 @@ def _is_parquet(path: str) -> bool:
 def analyze_file(input: str | Path, output: str | Path | None = None, *, fast: bool = False,
                  sections: tuple[str, ...] = (), engine: str = "highs", resume: bool = False, force: bool = False,
                  workers: int = 1, dask: str | None = None, chunk_size: int = DEFAULT_CHUNK,
+                 max_contacts: int | None = None, record_timeout: float | None = None,
                  progress: bool | None = None, stdin: Any = None, stdout: Any = None,
                  handle_signals: bool = True) -> BatchSummary:
     """Analyse every record of ``input`` into ``output`` (see the module docstring).
@@ -424,14 +283,30 @@ def analyze_file(input: str | Path, output: str | Path | None = None, *, fast: b
     records it lacks are analysed) or ``force`` (start again). ``workers`` local processes, or
     ``dask`` a scheduler's address (``"local"``: a LocalCluster of ``workers`` processes on this
     machine). ``progress``: a progress bar on stderr (default: when stderr is a terminal).
+
+    Budgets per record: a record of more than ``max_contacts`` contacts (default
+    :data:`~quasigrasp.closure.size.MAX_CONTACTS`) is the error record ``contacts: N contacts exceed
+    max_contacts = M ...``, and reaches no analysis; with ``record_timeout`` (seconds), a record whose
+    analysis takes longer is ``record_timeout: analysis exceeded S s`` (in ``--fast``, a kernel group
+    gets S times its size, and one over it is run again a record at a time): the chunks then run in
+    supervised child processes (:mod:`quasigrasp.batch.supervise`; not on ``dask``). Either way the
+    run goes on with the next record.
     """
     input_s = str(input) if str(input) == "-" else str(resolve_input(input))  # example:NAME names a packaged file
-    options = Options(fast, tuple(sections), engine)
+    options = Options(fast, tuple(sections), engine, max_contacts)
+    if max_contacts is not None:
+        size.check_contacts(0, max_contacts)  # the limit itself: a positive integer
+    if record_timeout is not None:
+        if isinstance(record_timeout, bool) or not isinstance(record_timeout, numbers.Real) \
+                or not math.isfinite(record_timeout) or record_timeout <= 0:
+            raise GraspInputError("--record-timeout", f"expected a positive number of seconds, got {record_timeout!r}")
+        if dask:
+            raise GraspInputError("--record-timeout", "is not enforced on Dask workers: use --workers N, not --dask")
     if chunk_size < 1:
         raise GraspInputError("--chunk-size", f"must be at least 1, got {chunk_size}")
     if workers < 1:
         raise GraspInputError("--workers", f"must be at least 1, got {workers}")
-    if fast:
+    if fast or record_timeout is not None:
         # start-up: the compiled kernels loaded from their cache (or compiled, once, here: then the
         # worker processes load what this one wrote instead of each compiling them again)
         _warm_kernels()
@@ -470,6 +345,10 @@ def analyze_file(input: str | Path, output: str | Path | None = None, *, fast: b
         executor: Any
         if dask:
             executor = _Dask(dask, workers, options, out.encoding)
+        elif record_timeout is not None:
+            from .supervise import Supervised
+
+            executor = Supervised(workers, options, out.encoding, float(record_timeout))
         elif workers > 1:
             executor = _Processes(workers, options, out.encoding)
         else:
@@ -492,6 +371,7 @@ def analyze_file(input: str | Path, output: str | Path | None = None, *, fast: b
             executor.close()
             out.close()
         summary.records, summary.computed, summary.bad = done, computed, bad
+        summary.timed_out = getattr(executor, "timed_out", 0)
         summary.seconds = time.perf_counter() - t0
         if stop:
             summary.stopped = signal.Signals(stop.signum).name if stop.signum is not None else "signal"

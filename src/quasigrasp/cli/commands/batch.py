@@ -34,18 +34,28 @@ SECTIONS = ["form_closure", "strong_force_closure", "closure", "motion", "forces
                    "of --workers processes.")
 @click.option("--chunk-size", type=click.IntRange(min=1), default=10_000, show_default=True, metavar="K",
               help="Records per chunk (the unit of work, of memory and of resuming).")
+@click.option("--max-contacts", type=click.IntRange(min=1), default=None, metavar="N",
+              help="A record of more than N contacts is an error record, and the run goes on "
+                   "(default 200,000).")
+@click.option("--record-timeout", type=click.FloatRange(min=0.0, min_open=True), default=None, metavar="SECONDS",
+              help="A record whose analysis takes more than SECONDS is an error record, and the run goes on "
+                   "(the chunks then run in supervised child processes; not with --dask).")
 @click.option("--quiet", "-q", is_flag=True, help="No progress bar.")
 @click.option("--convert", is_flag=True, help="Write the grasps of a JSON INPUT as OUTPUT.parquet; no analysis.")
 @click.option("--schema", "show_schema", is_flag=True, help="Print the Parquet columns (input and output), and exit.")
 def batch(input_path: str | None, output: str | None, use_kernels: bool, sections: tuple[str, ...], engine: str,
-          resume: bool, force: bool, workers: int, dask_address: str | None, chunk_size: int, quiet: bool,
-          convert: bool, show_schema: bool) -> int:
+          resume: bool, force: bool, workers: int, dask_address: str | None, chunk_size: int,
+          max_contacts: int | None, record_timeout: float | None, quiet: bool, convert: bool,
+          show_schema: bool) -> int:
     """Analyse each grasp of INPUT and write one result per grasp, in order.
 
     INPUT: JSON lines (one grasp-file object per line), one JSON list of them, a .parquet file
     (one row per grasp: see --schema), or '-' for stdin. Each result is {"index": i, "ok": true,
     ...analysis} or, for a bad record, {"index": i, "ok": false, "error": ..., "line": n}: a bad
     record never stops the others, and the exit status is then 2.
+
+    Budgets: a record of more than --max-contacts contacts, or whose analysis
+    takes more than --record-timeout seconds, is a bad record too.
 
     With -o the results are committed a whole chunk at a time; after a crash or a signal the same
     command with --resume analyses only the records OUTPUT lacks. SIGTERM and SIGINT stop after
@@ -57,20 +67,22 @@ def batch(input_path: str | None, output: str | None, use_kernels: bool, section
     quasigrasp batch grasps.jsonl -o grasps.parquet --convert
     quasigrasp batch grasps.parquet -o results.parquet --fast --workers 2
     quasigrasp batch grasps.parquet -o results.parquet --fast --dask tcp://scheduler:8786
+    quasigrasp batch grasps.jsonl -o results.jsonl --max-contacts 5000 --record-timeout 10
     """
     from ...files.parquet import MissingExtra
 
     try:
         return _batch(input_path, output, use_kernels, sections, engine, resume, force, workers, dask_address,
-                      chunk_size, quiet, convert, show_schema)
+                      chunk_size, max_contacts, record_timeout, quiet, convert, show_schema)
     except MissingExtra as exc:
         click.echo(str(exc), err=True)
         return 2
 
 
 def _batch(input_path: str | None, output: str | None, use_kernels: bool, sections: tuple[str, ...], engine: str,
-           resume: bool, force: bool, workers: int, dask_address: str | None, chunk_size: int, quiet: bool,
-           convert: bool, show_schema: bool) -> int:
+           resume: bool, force: bool, workers: int, dask_address: str | None, chunk_size: int,
+           max_contacts: int | None, record_timeout: float | None, quiet: bool, convert: bool,
+           show_schema: bool) -> int:
     from ...batch import analyze_file, convert_file
 
     if show_schema:
@@ -104,6 +116,7 @@ def _batch(input_path: str | None, output: str | None, use_kernels: bool, sectio
         raise GraspInputError("--dask", "expected a scheduler address (tcp://host:8786) or 'local'")
     summary = analyze_file(input_path, output, fast=use_kernels, sections=sections, engine=engine, resume=resume,
                            force=force, workers=workers, dask=dask_address, chunk_size=chunk_size,
+                           max_contacts=max_contacts, record_timeout=record_timeout,
                            progress=False if quiet else None)
     if summary.stopped:
         how = "; to finish, run the same command with --resume" if summary.resumable else \
@@ -112,7 +125,8 @@ def _batch(input_path: str | None, output: str | None, use_kernels: bool, sectio
                    f" ({summary.bad} with errors){how}", err=True)
         return 130 if summary.stopped == "SIGINT" else 143
     if summary.bad:
-        click.echo(f"quasigrasp: {summary.bad} of {summary.records} records had errors", err=True)
+        late = f" ({summary.timed_out} over --record-timeout)" if summary.timed_out else ""
+        click.echo(f"quasigrasp: {summary.bad} of {summary.records} records had errors{late}", err=True)
         return 2
     if summary.records:
         rate = f" in {summary.seconds:.1f} s ({summary.rate:,.0f} records/s)" if summary.computed else \
