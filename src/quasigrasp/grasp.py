@@ -196,6 +196,34 @@ class Gravity:
         bottom = np.hstack([m * s.T, m * s.T @ s + inertia])
         return np.vstack([top, bottom])
 
+    def mass_factor(self, reference: FloatArray) -> FloatArray | None:
+        """The upper-triangular R with ``R^T R`` = :meth:`mass_matrix` (its Cholesky factor), built
+        from ``v_c = v + s w`` as ``[[sqrt(m) 1, sqrt(m) s], [0, L^T]]`` (``L L^T`` the inertia):
+        no cancellation, where factoring M itself fails once ``m |s|^2`` swamps the inertia
+        (a mass of 1e30 with an inertia of 0.5).
+
+        >>> g = Gravity(2.0, [0.0, 1.0], [0.0, -9.81], inertia=0.5)
+        >>> r = g.mass_factor(np.zeros(2))
+        >>> bool(np.allclose(r.T @ r, g.mass_matrix(np.zeros(2)))), bool(np.allclose(r, np.triu(r)))
+        (True, True)
+        """
+        if self.inertia is None:
+            return None
+        rel = self.center_of_mass - reference
+        root = np.sqrt(self.mass)
+        if self.dimension == 2:
+            s = np.array([[-rel[1]], [rel[0]]])
+            lower = np.array([[np.sqrt(float(self.inertia))]])  # type: ignore[arg-type]
+            d = 2
+        else:
+            x, y, z = rel
+            s = -np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
+            lower = np.linalg.cholesky(np.asarray(self.inertia))  # checked positive definite
+            d = 3
+        top = np.hstack([root * np.eye(d), root * s])
+        bottom = np.hstack([np.zeros((lower.shape[0], d)), lower.T])
+        return np.vstack([top, bottom])
+
 
 @dataclass(frozen=True)
 class NormalizedGrasp:

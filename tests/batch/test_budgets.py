@@ -82,10 +82,13 @@ def reference(records: list, slow: set[int], tmp_path: Path, name: str, **kw) ->
     return read_jsonl(tmp_path / f"{name}.ref.out.jsonl")
 
 
-def expect(ref: list[dict], errors: dict[int, str], lines: bool = True) -> list[dict]:
+def expect(ref: list[dict], errors: dict[int, str], where: str | None = "line") -> list[dict]:
+    """``ref`` with the records at ``errors`` bad: with their line (JSON lines), their row (Parquet
+    input) or only their index (a JSON list)."""
     out = [dict(r) for r in ref]
     for i, message in errors.items():
-        out[i] = {"index": i, "ok": False, "error": message, **({"line": i + 1} if lines else {})}
+        place = {"line": {"line": i + 1}, "row": {"row": i}, None: {}}[where]
+        out[i] = {"index": i, "ok": False, "error": message, **place}
     return out
 
 
@@ -108,11 +111,11 @@ def test_max_contacts_in_json_lines_and_lists(sized, tmp_path, fast) -> None:
     ref = read_jsonl(tmp_path / "ref.jsonl")
     assert all(r["ok"] for r in ref)
     errors = {k: over(n_contacts(sized[k])) for k in sorted(big)}
-    for src, lines in ((jsonl, True), (listed, False)):
+    for src, where in ((jsonl, "line"), (listed, None)):
         out = tmp_path / f"{src.name}.out.jsonl"
         summary = analyze_file(src, out, fast=fast, max_contacts=LIMIT, chunk_size=9, progress=False)
         assert (summary.records, summary.bad, summary.timed_out) == (len(sized), len(big), 0)
-        assert read_jsonl(out) == expect(ref, errors, lines)
+        assert read_jsonl(out) == expect(ref, errors, where)
     # a record of exactly max_contacts contacts passes
     at = next(k for k, r in enumerate(sized) if n_contacts(r) == 12)
     summary = analyze_file(jsonl, tmp_path / "12.jsonl", fast=fast, max_contacts=12, progress=False)
@@ -130,7 +133,7 @@ def test_max_contacts_in_parquet(sized, tmp_path, fast) -> None:
     ref = read_jsonl(tmp_path / "ref.jsonl")
     summary = analyze_file(src, tmp_path / "out.jsonl", fast=fast, max_contacts=LIMIT, chunk_size=10, progress=False)
     assert summary.bad == len(big)
-    assert read_jsonl(tmp_path / "out.jsonl") == expect(ref, {k: over(n_contacts(recs[k])) for k in big}, lines=False)
+    assert read_jsonl(tmp_path / "out.jsonl") == expect(ref, {k: over(n_contacts(recs[k])) for k in big}, "row")
     # into Parquet: the row column holds each record's row
     analyze_file(src, tmp_path / "out.parquet", fast=fast, max_contacts=LIMIT, chunk_size=10, progress=False)
     rows = pq.read_table(tmp_path / "out.parquet").to_pylist()
@@ -286,20 +289,21 @@ def test_fast_slow_record_times_out_alone(tmp_path) -> None:
     assert ref[12]["n_c"] == 300 and ref[12]["ok"] and ref[12]["engine"] == "highs"
     full = analyze(grasp_from_dict(CHEAP_FAST)).to_dict()  # the core keys of the full analysis
     assert {k: ref[12][k] for k in ("closure", "motion")} == {k: full[k] for k in ("closure", "motion")}
-    assert read_jsonl(tmp_path / "out.jsonl") == expect(ref, {slow: timed_out(0.5)}, lines=False)
+    assert read_jsonl(tmp_path / "out.jsonl") == expect(ref, {slow: timed_out(0.5)}, "row")
 
 
 def test_kernel_group_over_its_budget_is_run_again_one_by_one(tmp_path) -> None:
-    """--fast with a budget no unit can meet (1 microsecond a record): the kernel group of three
-    planar grasps (one shape) is over its 3 us, so each is run again alone, and each times out on its own (one
-    error record each, in order, exactly once); the run ends."""
-    recs = [{**STAND_IN, "external_wrench": [-0.5, -1.0, w]} for w in (-0.5, -0.25, 0.0)]
+    """--fast with 0.5 ms a record: the kernel group of two 256-contact grasps (about 7 ms each in the
+    kernels) is over its 1 ms, so each is run again alone, and each times out on its own: one error
+    record each, in order, exactly once (wherever the child is stopped, reading or in the kernels,
+    the answer is the same)."""
+    recs = [spatial(256, seed=2), spatial(256, seed=4)]
     src = write_jsonl(tmp_path / "g.jsonl", recs)
-    summary = analyze_file(src, tmp_path / "out.jsonl", fast=True, record_timeout=1e-6, chunk_size=8,
+    summary = analyze_file(src, tmp_path / "out.jsonl", fast=True, record_timeout=5e-4, chunk_size=8,
                            progress=False)
-    assert (summary.records, summary.bad, summary.timed_out) == (3, 3, 3)
+    assert (summary.records, summary.bad, summary.timed_out) == (2, 2, 2)
     assert read_jsonl(tmp_path / "out.jsonl") == [
-        {"index": i, "ok": False, "error": timed_out(1e-6), "line": i + 1} for i in range(3)]
+        {"index": i, "ok": False, "error": timed_out(5e-4), "line": i + 1} for i in range(2)]
 
 
 def test_two_workers_with_a_timeout(tmp_path, capsys) -> None:

@@ -173,6 +173,7 @@ def test_convert_keeps_indices_and_errors(records, tmp_path, capsys) -> None:
     code, out, _ = run([str(src), "--fast"], capsys)
     from_jsonl = [json.loads(x) for x in out.splitlines()]
     for a, b in zip(from_parquet, from_jsonl, strict=True):
+        assert a.pop("row", a["index"]) == a["index"] and (b["ok"] or b["line"] == b["index"] + 1)
         b.pop("line", None)
         if a["index"] == 14:  # the matrix form has no Parquet row
             assert a["error"].startswith("grasp: has no Parquet form") and b["ok"]
@@ -282,6 +283,7 @@ def test_the_fast_checks_agree_with_the_grasp_file_parser(records, tmp_path) -> 
             continue
         # a valid grasp: the result of analysing it alone (an extreme one may fail in the analysis)
         if not r["ok"] or r["index"] % 10 == 0:
+            assert r.pop("line", r["index"] + 1) == r["index"] + 1
             assert r == analyze_records_fast([rec], start=r["index"])[0], (rec, r)
     assert 80 < n_bad < 250
 

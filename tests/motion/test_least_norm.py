@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 import scipy.optimize as so
 
 from quasigrasp.motion.least_norm import least_distance_point, least_norm_on_face, nnls
@@ -53,3 +54,26 @@ def test_least_norm_on_face_with_equalities_and_metric() -> None:
     x = least_norm_on_face(a_eq, np.array([2.0]), a_in, np.array([1.0]), metric)
     assert np.allclose(x, [0.4, 1.6, 1.0])  # min 4x^2 + y^2 on x + y = 2
     assert least_norm_on_face(a_eq, np.array([2.0]), np.array([[1.0, 1.0, 0.0]]), np.array([3.0])) is None
+
+
+@pytest.mark.parametrize("mass", [1e-30, 1.0, 1e30, 1e40])
+@pytest.mark.parametrize("dim", [2, 3])
+def test_kinetic_energy_tie_break_at_any_mass(mass: float, dim: int) -> None:
+    """The kinetic-energy metric is factored from ``v_c = v + s w`` (Gravity.mass_factor), not by
+    Cholesky of M: a mass of 1e30 with an inertia of 0.5 made M numerically singular ('internal:
+    LinAlgError: Matrix is not positive definite' in batch). The box on two floor contacts may slide
+    or turn about either contact: the least-energy velocity of (13) at rest is 0, at any mass."""
+    import quasigrasp as qg
+
+    if dim == 2:
+        g = qg.Grasp.planar([[-1, 0], [1, 0]], [[0, 1], [0, 1]],
+                            gravity=qg.Gravity(mass, [0, 1], [0, -9.81], inertia=0.5))
+    else:
+        g = qg.Grasp.spatial([[-1, 0, 0], [1, 0, 0], [0, 1, 0]], [[0, 0, 1]] * 3,
+                             gravity=qg.Gravity(mass, [0, 0, 1], [0, 0, -9.81], inertia=np.diag([0.5, 0.5, 0.5])))
+    m = qg.predict_motion(g)
+    assert m.status.value == "indeterminate" and m.velocity_tie_break == "least_kinetic_energy"
+    assert np.abs(m.object_velocity).max() == 0.0
+    factor = g.gravity.mass_factor(np.zeros(dim))
+    ref = g.gravity.mass_matrix(np.zeros(dim))
+    np.testing.assert_allclose(factor.T @ factor, ref, rtol=1e-12, atol=1e-12 * np.abs(ref).max())

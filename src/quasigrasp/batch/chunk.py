@@ -87,10 +87,22 @@ def analyze_task(task: Task, options: Options) -> tuple[list[ResultBlock], dict[
         return analyze_raw(RawRecords(task.start, task.rows, task.raws, task.kind), options)
 
 
+def locate_errors(task: Task, results: dict[int, dict], rows: list[int]) -> None:
+    """Each bad record of a chunk with where it is in INPUT, whichever step refused it: ``line``
+    (JSON lines) or ``row`` (Parquet); a JSON list's element has its index only."""
+    key = {"lines": "line", "parquet": "row"}.get(task.kind)
+    if key is None:
+        return
+    for i, r in results.items():
+        if not r["ok"] and key not in r:
+            r[key] = rows[i - task.start]
+
+
 def run_task(task: Task, options: Options, encoding: str) -> tuple[Any, int, int]:
     """One chunk analysed and encoded for its output (:func:`~quasigrasp.files.batch_output.encode_results`):
     ``(payload, records, bad records)``. What workers run."""
     blocks, others, rows = analyze_task(task, options)
+    locate_errors(task, others, rows)
     bad = sum(1 for r in others.values() if not r["ok"])
     return encode_results(encoding, blocks, others, task.start, rows), len(rows), bad
 

@@ -38,7 +38,16 @@ import numpy as np
 from ..files.batch_output import ResultBlock, encode_results
 from ..files.batch_records import RawRecords
 from ..validation import GraspInputError
-from .chunk import Options, Task, _collector_paused, _parquet_source, _warm_kernels, analyze_raw, analyze_table
+from .chunk import (
+    Options,
+    Task,
+    _collector_paused,
+    _parquet_source,
+    _warm_kernels,
+    analyze_raw,
+    analyze_table,
+    locate_errors,
+)
 from .records import error_result
 
 __all__ = ["STARTUP_SECONDS", "Supervised"]
@@ -319,6 +328,7 @@ class Supervised:
             chunk.results[i] = {"index": i, "ok": False, "error": "internal: no result", **(chunk.where(i) or {})}
         rows = task.rows if task.kind != "parquet" and task.rows is not None else \
             list(range(task.start, task.start + task.count))
+        locate_errors(task, chunk.results, rows)
         bad = sum(1 for r in chunk.results.values() if not r["ok"])
         return encode_results(self.encoding, chunk.blocks, chunk.results, task.start, rows), task.count, bad
 

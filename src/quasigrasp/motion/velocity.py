@@ -133,13 +133,14 @@ def tie_break_factor(grasp: Grasp, ng: NormalizedGrasp, tie_break: str) -> tuple
     """
     if tie_break in ("auto", "kinetic_energy") and grasp.gravity is not None and grasp.gravity.inertia is not None:
         if ng.center is not None:
-            mass = grasp.gravity.mass_matrix(ng.center)
-            assert mass is not None
+            factor = grasp.gravity.mass_factor(ng.center)
+            assert factor is not None
             scale = ng.velocity_scale * ng.row_scale
-            return np.ascontiguousarray(np.linalg.cholesky(mass).T * scale[None, :]), "least_kinetic_energy"
-        mass = grasp.mass_matrix
-        assert mass is not None
-        return np.ascontiguousarray(np.linalg.cholesky(mass).T @ (ng.velocity_scale * ng.twist_map)), \
+            return np.ascontiguousarray(factor * scale[None, :]), "least_kinetic_energy"
+        ref = grasp.reference_point if grasp.reference_point is not None else np.zeros(grasp.dimension)
+        factor = grasp.gravity.mass_factor(ref)
+        assert factor is not None
+        return np.ascontiguousarray(factor @ (ng.velocity_scale * ng.twist_map)), \
             "least_kinetic_energy"
     if tie_break == "kinetic_energy":
         raise GraspInputError("tie_break", "kinetic_energy needs gravity with mass and inertia (gravity.inertia)")
