@@ -312,6 +312,23 @@ def test_strong_force_closure_batch_matches_reference(dim: int) -> None:
     assert yes > 20
 
 
+@pytest.mark.parametrize("dim", [2, 3])
+def test_closures_batch_is_both_kernels_in_one(dim: int) -> None:
+    """closures_batch gives, bit for bit, form_closure_batch's (closed, d) and
+    strong_force_closure_batch's (sfc, objective), on grasps with and without form closure."""
+    closed_seen = 0
+    for n_c in range(1, 19, 1 if dim == 3 else 2):
+        w, g = _closure_batch(7000 * dim + n_c, dim, n_c, 36)
+        fc, d, sfc, obj = bk.closures_batch(w, g)
+        fc_ref, d_ref = bk.form_closure_batch(w)
+        sfc_ref, obj_ref = bk.strong_force_closure_batch(w, g)
+        assert fc.tolist() == fc_ref.tolist() and sfc.tolist() == sfc_ref.tolist()
+        np.testing.assert_array_equal(d, d_ref)
+        np.testing.assert_array_equal(obj, obj_ref)
+        closed_seen += int(fc.sum())
+    assert closed_seen > 20
+
+
 def test_strong_force_closure_batch_table_two() -> None:
     """Table II: the square with gravity on contact 1, a = 0.4 gives objective 2."""
     w = np.array([[[0, -1, -1, 1], [1, 0, 0, 0], [0, -1, 1, 0.4]]], dtype=float)

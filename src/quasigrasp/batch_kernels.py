@@ -64,6 +64,7 @@ __all__ = [
     "UNSTABLE",
     "MotionBatch",
     "NormalizedArrays",
+    "closures_batch",
     "form_closure_batch",
     "normalize_arrays",
     "predict_motion_batch",
@@ -310,6 +311,23 @@ def strong_force_closure_batch(W: ArrayLike, g: ArrayLike, *, tolerances: Tolera
     >>> bool(sfc[0]), round(float(obj[0]), 6)
     (True, 2.0)
     """
+    _, _, sfc, objective = closures_batch(W, g, tolerances=tolerances, length_scale=length_scale, engine=engine)
+    return sfc, objective
+
+
+def closures_batch(W: ArrayLike, g: ArrayLike, *, tolerances: Tolerances = DEFAULT_TOLERANCES,
+                   length_scale: ArrayLike | None = None, engine: str = "auto"
+                   ) -> tuple[BoolArray, FloatArray, BoolArray, FloatArray]:
+    """Form closure with its measure d and strong force closure with its objective, in one pass:
+    ``(form_closure, d, sfc, objective)``, as :func:`form_closure_batch` and
+    :func:`strong_force_closure_batch` give them (Theorem 3 decides form closure first, so the
+    two cost one call).
+
+    >>> W = [[[0, -1, -1, 1], [1, 0, 0, 0], [0, -1, 1, 0.4]]]   # Table II, a = 0.4
+    >>> fc, d, sfc, obj = closures_batch(W, [[0, -1, 0]])
+    >>> bool(fc[0]), float(d[0]), bool(sfc[0])
+    (False, 0.0, True)
+    """
     w, gv, _ = _check(W, g, None, True, False)
     engine = resolve_engine(engine)
     nb, n_q, n_c = w.shape
@@ -318,9 +336,12 @@ def strong_force_closure_batch(W: ArrayLike, g: ArrayLike, *, tolerances: Tolera
     status = np.full(nb, NUMERICAL_TROUBLE, dtype=np.int8)
     sfc = np.zeros(nb, dtype=np.bool_)
     objective = np.full(nb, np.nan)
+    closed = np.zeros(nb, dtype=np.bool_)
+    measure = np.full(nb, np.nan)
     tols = tolerances.as_array()
     if engine == "fast" and nb:
-        core_closure.strong_force_batch(w, gv, length, tols, _nchunks(nb, n_c), status, sfc, objective)
+        core_closure.strong_force_batch(w, gv, length, tols, _nchunks(nb, n_c), status, sfc, objective, closed,
+                                        measure)
     trouble = np.flatnonzero(status != 0)
     if trouble.size:
         run = interpreted(core_closure.strong_force_record)
@@ -329,9 +350,11 @@ def strong_force_closure_batch(W: ArrayLike, g: ArrayLike, *, tolerances: Tolera
         support = np.empty(n_c, dtype=np.bool_)
         flags = np.empty(4, dtype=np.bool_)
         for i in trouble:
-            status[i], objective[i] = run(w[i], gv[i], float(length[i]), tols, ws, c_row, support, c_null, flags)
+            status[i], objective[i], measure[i] = run(w[i], gv[i], float(length[i]), tols, ws, c_row, support,
+                                                      c_null, flags)
             sfc[i] = flags[core_closure.FLAG_STRONG]
-    return sfc, objective
+            closed[i] = flags[core_closure.FLAG_FORM_CLOSURE]
+    return closed, measure, sfc, objective
 
 
 def warm_up() -> None:

@@ -146,13 +146,13 @@ def test_over_size_grasps_reach_no_kernel(sized, tmp_path, monkeypatch) -> None:
     from quasigrasp.batch import records as batch_records
 
     seen: list[int] = []
-    kernel = batch_records.bk.form_closure_batch
+    kernel = batch_records.bk.closures_batch
 
-    def spy(w, **kw):
+    def spy(w, g, **kw):
         seen.append(w.shape[2])
-        return kernel(w, **kw)
+        return kernel(w, g, **kw)
 
-    monkeypatch.setattr(batch_records.bk, "form_closure_batch", spy)
+    monkeypatch.setattr(batch_records.bk, "closures_batch", spy)
     src = write_jsonl(tmp_path / "g.jsonl", sized)
     summary = analyze_file(src, tmp_path / "out.jsonl", fast=True, max_contacts=LIMIT, progress=False)
     assert summary.bad > 0 and seen and max(seen) <= LIMIT

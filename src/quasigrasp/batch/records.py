@@ -350,9 +350,12 @@ def _fast_stack(stack: _Stack | _Rows, sections: tuple[str, ...], blocks: list[R
     need_sfc = bool(want & {"strong_force_closure", "closure"})
     need_closure = need_fc and need_sfc
     block = ResultBlock(stack.all_index(), n_q, n_c, tuple(sections), bk.MOTION_STATUS_NAMES)
-    if need_fc:
+    if need_fc and need_sfc:  # one pass: Theorem 3 decides form closure first
+        block.form_closure, block.measure, block.strong_force_closure, block.objective = bk.closures_batch(
+            w, gx, length_scale=length)
+    elif need_fc:
         block.form_closure, block.measure = bk.form_closure_batch(w, length_scale=length)
-    if need_sfc:
+    elif need_sfc:
         block.strong_force_closure, block.objective = bk.strong_force_closure_batch(w, gx, length_scale=length)
     if "motion" in want or need_closure:  # (closure: "none" without equilibrium)
         motion = bk.predict_motion_batch(w, gx, b, length_scale=length)

@@ -224,7 +224,7 @@ def strong_force_closure(
     c_null_box = np.zeros(n_c)
     flags = np.zeros(4, dtype=np.bool_)
     args = (w, ng.external_wrench, ng.force_scale, tol.as_array(), c_row_n, squeeze, c_null_box, flags)
-    st, objective = run_core(core.strong_force_single, engine, *args)
+    st, objective, _ = run_core(core.strong_force_single, engine, *args)
     if st != 0:
         raise RuntimeError(f"strong-force-closure LPs: status {st}")
     objective = float(objective)

@@ -460,8 +460,10 @@ FLAG_FORM_CLOSURE, FLAG_EQUILIBRIUM, FLAG_LP_FEASIBLE, FLAG_STRONG = range(4)
 @jit
 def strong_force_one(w: FloatArray, g: FloatArray, force_scale: float, tols: FloatArray, ws: tuple[Any, ...],
                      c_row: FloatArray, support: BoolArray, c_null: FloatArray, flags: BoolArray
-                     ) -> tuple[int, float]:
-    """Theorem 3 and the LP (37) of one normalised grasp; ``(status, objective)``.
+                     ) -> tuple[int, float, float]:
+    """Theorem 3 and the LP (37) of one normalised grasp; ``(status, objective, d)``, d the
+    form-closure measure of :func:`form_closure_box` (0 without form closure), which it decides
+    first: the batch asks for both and gets them from one call.
 
     ``c_row = -W^+ g`` (``W^+`` by SVD, numpy's ``pinv`` cut-off), normalised; ``support`` the
     squeezable contacts; ``c_null`` the optimum of the printed LP (37)
@@ -473,9 +475,10 @@ def strong_force_one(w: FloatArray, g: FloatArray, force_scale: float, tols: Flo
     n_q, n_c = w.shape
     for k in range(flags.size):
         flags[k] = False
-    st, closed, _, _ = form_closure_box(w, tols, ws, support, True, False, c_null)
+    st, closed, d, _ = form_closure_box(w, tols, ws, support, True, False, c_null)
     if st != OPTIMAL:
-        return st, np.nan
+        return st, np.nan, np.nan
+    d = d if closed else 0.0
     x = closure_min_norm(w, g, tols[PINV_CUTOFF])
     residual = 0.0
     for k in range(n_q):
@@ -510,12 +513,12 @@ def strong_force_one(w: FloatArray, g: FloatArray, force_scale: float, tols: Flo
     elif st37 == INFEASIBLE:
         objective = np.nan
     else:
-        return st37, np.nan
+        return st37, np.nan, np.nan
     flags[FLAG_FORM_CLOSURE] = closed
     flags[FLAG_EQUILIBRIUM] = in_eq
     flags[FLAG_LP_FEASIBLE] = st37 == OPTIMAL
     flags[FLAG_STRONG] = (not closed) and in_eq and any_squeeze and covered
-    return OPTIMAL, objective
+    return OPTIMAL, objective, d
 
 
 @jit
@@ -558,7 +561,7 @@ def max_null_intensities(w: FloatArray, out: FloatArray) -> int:
 
 @jit
 def strong_force_single(w: FloatArray, g: FloatArray, force_scale: float, tols: FloatArray, c_row: FloatArray,
-                        support: BoolArray, c_null: FloatArray, flags: BoolArray) -> tuple[int, float]:
+                        support: BoolArray, c_null: FloatArray, flags: BoolArray) -> tuple[int, float, float]:
     """:func:`strong_force_one` with its own workspace."""
     n_q, n_c = w.shape
     return strong_force_one(w, g, force_scale, tols, closure_workspace(n_q, n_c), c_row, support,
@@ -605,9 +608,9 @@ def form_closure_batch(w: FloatArray, length: FloatArray, tols: FloatArray, nchu
 @jit
 def strong_force_record(w: FloatArray, g: FloatArray, length: float, tols: FloatArray, ws: tuple[Any, ...],
                         c_row: FloatArray, support: BoolArray, c_null: FloatArray, flags: BoolArray
-                        ) -> tuple[int, float]:
+                        ) -> tuple[int, float, float]:
     """One grasp of :func:`strong_force_batch` from its *physical* W and g: normalise, then
-    :func:`strong_force_one`; ``(status, objective)``, the flags in ``flags``."""
+    :func:`strong_force_one`; ``(status, objective, d)``, the flags in ``flags``."""
     n_q, n_c = w.shape
     wn = np.empty((n_q, n_c))
     gn = np.empty(n_q)
@@ -618,8 +621,10 @@ def strong_force_record(w: FloatArray, g: FloatArray, length: float, tols: Float
 
 @jit(parallel=True)
 def strong_force_batch(w: FloatArray, g: FloatArray, length: FloatArray, tols: FloatArray, nchunks: int,
-                       status: NDArray[np.int8], sfc: BoolArray, objective: FloatArray) -> None:
-    """:func:`strong_force_record` for a stack of physical grasps, ``prange`` over chunks."""
+                       status: NDArray[np.int8], sfc: BoolArray, objective: FloatArray, closed: BoolArray,
+                       measure: FloatArray) -> None:
+    """:func:`strong_force_record` for a stack of physical grasps, ``prange`` over chunks; form
+    closure and its measure too (as :func:`form_closure_batch` gives them)."""
     nb, n_q, n_c = w.shape
     for ch in prange(nchunks):
         ws = closure_workspace(n_q, n_c)
@@ -628,10 +633,12 @@ def strong_force_batch(w: FloatArray, g: FloatArray, length: FloatArray, tols: F
         c_null = np.empty(n_c)
         flags = np.empty(4, dtype=np.bool_)
         for i in range(ch, nb, nchunks):
-            st, o = strong_force_record(w[i], g[i], length[i], tols, ws, c_row, support, c_null, flags)
+            st, o, d = strong_force_record(w[i], g[i], length[i], tols, ws, c_row, support, c_null, flags)
             status[i] = st
             sfc[i] = flags[FLAG_STRONG]
             objective[i] = o
+            closed[i] = flags[FLAG_FORM_CLOSURE]
+            measure[i] = d
 
 
 def warm_up() -> None:
@@ -650,4 +657,4 @@ def warm_up() -> None:
     form_closure_batch(w[None], np.zeros(1), tols, 1, np.empty(1, dtype=np.int8), np.empty(1, dtype=np.bool_),
                        np.empty(1))
     strong_force_batch(w[None], g[None], np.zeros(1), tols, 1, np.empty(1, dtype=np.int8),
-                       np.empty(1, dtype=np.bool_), np.empty(1))
+                       np.empty(1, dtype=np.bool_), np.empty(1), np.empty(1, dtype=np.bool_), np.empty(1))
