@@ -190,6 +190,17 @@ def _cholesky_factors(mass_matrix: ArrayLike | None, nb: int, n_q: int, tol: Tol
         raise GraspInputError("mass_matrix", "every mass matrix must be symmetric positive definite") from None
 
 
+def _setup(W: ArrayLike, g: ArrayLike | None, b: ArrayLike | None, engine: str, length_scale: ArrayLike | None,
+           hand: bool = False) -> tuple[FloatArray, FloatArray, FloatArray, str, FloatArray, NDArray[np.int8]]:
+    """A kernel's inputs checked (:func:`_check`; ``g`` only when given, ``b`` with ``hand``), its
+    engine resolved, each grasp's length scale (0: matrix form) and the status row, all trouble."""
+    w, gv, bv = _check(W, g, b, g is not None, hand)
+    nb = w.shape[0]
+    ls = _length_scales(length_scale, nb)
+    length = np.zeros(nb) if ls is None else ls
+    return w, gv, bv, resolve_engine(engine), length, np.full(nb, NUMERICAL_TROUBLE, dtype=np.int8)
+
+
 def predict_motion_batch(
     W: ArrayLike, g: ArrayLike, b: ArrayLike | None = None, *, engine: str = "auto",
     tolerances: Tolerances = DEFAULT_TOLERANCES, length_scale: ArrayLike | None = None,
@@ -208,13 +219,9 @@ def predict_motion_batch(
     ``length_scale`` (B,) gives each grasp's characteristic length L (as
     ``Grasp.normalized()`` takes it from contact points); default: from W (matrix form).
     """
-    w, gv, bv = _check(W, g, b, True, True)
-    engine = resolve_engine(engine)
+    w, gv, bv, engine, length, status = _setup(W, g, b, engine, length_scale, hand=True)
     nb, n_q, n_c = w.shape
-    ls = _length_scales(length_scale, nb)
-    length = np.zeros(nb) if ls is None else ls
     chol = _cholesky_factors(mass_matrix, nb, n_q, tolerances)
-    status = np.full(nb, NUMERICAL_TROUBLE, dtype=np.int8)
     q_dot = np.full((nb, n_q), np.nan)
     q_lp = np.full((nb, n_q), np.nan)
     forces = np.full((nb, n_c), np.nan)
@@ -274,12 +281,8 @@ def form_closure_batch(W: ArrayLike, *, tolerances: Tolerances = DEFAULT_TOLERAN
     >>> bool(fc[0]), round(float(d[0]), 3)
     (True, 0.298)
     """
-    w, _, _ = _check(W, None, None, False, False)
-    engine = resolve_engine(engine)
+    w, _, _, engine, length, status = _setup(W, None, None, engine, length_scale)
     nb, n_q, n_c = w.shape
-    ls = _length_scales(length_scale, nb)
-    length = np.zeros(nb) if ls is None else ls
-    status = np.full(nb, NUMERICAL_TROUBLE, dtype=np.int8)
     closed = np.zeros(nb, dtype=np.bool_)
     measure = np.full(nb, np.nan)
     tols = tolerances.as_array()
@@ -328,12 +331,8 @@ def closures_batch(W: ArrayLike, g: ArrayLike, *, tolerances: Tolerances = DEFAU
     >>> bool(fc[0]), float(d[0]), bool(sfc[0])
     (False, 0.0, True)
     """
-    w, gv, _ = _check(W, g, None, True, False)
-    engine = resolve_engine(engine)
+    w, gv, _, engine, length, status = _setup(W, g, None, engine, length_scale)
     nb, n_q, n_c = w.shape
-    ls = _length_scales(length_scale, nb)
-    length = np.zeros(nb) if ls is None else ls
-    status = np.full(nb, NUMERICAL_TROUBLE, dtype=np.int8)
     sfc = np.zeros(nb, dtype=np.bool_)
     objective = np.full(nb, np.nan)
     closed = np.zeros(nb, dtype=np.bool_)

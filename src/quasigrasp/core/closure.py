@@ -224,6 +224,19 @@ def form_closure_box(w: FloatArray, tols: FloatArray, ws: tuple[Any, ...], suppo
     return OPTIMAL, full_rank and d > tols[POSITIVE], d, rank
 
 
+@jit(inline=True)
+def with_row_sums_into(m: FloatArray, a: FloatArray, row: int) -> None:
+    """Rows ``row ..`` of ``a``: ``[M, M 1]`` (``M`` and its row sums, the column of ``d`` in the
+    rewritings ``c = v + d 1`` of (25)-(28))."""
+    k, n = m.shape
+    for i in range(k):
+        s = 0.0
+        for j in range(n):
+            a[row + i, j] = m[i, j]
+            s += m[i, j]
+        a[row + i, n] = s
+
+
 @jit
 def box_measure(w: FloatArray, ws: tuple[Any, ...], c_null: FloatArray) -> tuple[int, float]:
     """The LP (25)-(28) with the box in its n_q-row form (:func:`form_closure_box`):
@@ -231,12 +244,7 @@ def box_measure(w: FloatArray, ws: tuple[Any, ...], c_null: FloatArray) -> tuple
     n_q, n_c = w.shape
     nv = n_c + 1
     a = np.empty((n_q, nv))
-    for i in range(n_q):
-        s = 0.0
-        for j in range(n_c):
-            a[i, j] = w[i, j]
-            s += w[i, j]
-        a[i, n_c] = s
+    with_row_sums_into(w, a, 0)
     zero = np.zeros(n_q)
     cost = np.zeros(nv)
     cost[n_c] = -1.0
@@ -342,18 +350,9 @@ def shifted_rows_lp(w: FloatArray, a_norm: FloatArray, h_norm: FloatArray) -> tu
     a = np.zeros((rows, n_c + 1))
     rl = np.zeros(rows)
     ru = np.zeros(rows)
-    for i in range(n_q):
-        s = 0.0
-        for j in range(n_c):
-            a[i, j] = w[i, j]
-            s += w[i, j]
-        a[i, n_c] = s
+    with_row_sums_into(w, a, 0)
+    with_row_sums_into(a_norm, a, n_q)
     for i in range(kr):
-        s = 0.0
-        for j in range(n_c):
-            a[n_q + i, j] = a_norm[i, j]
-            s += a_norm[i, j]
-        a[n_q + i, n_c] = s
         rl[n_q + i] = h_norm[i]
         ru[n_q + i] = np.inf
     cost = np.zeros(n_c + 1)
