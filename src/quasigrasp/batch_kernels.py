@@ -218,6 +218,9 @@ def predict_motion_batch(
     mass matrix for twists about W's reference point), else least Euclidean norm.
     ``length_scale`` (B,) gives each grasp's characteristic length L (as
     ``Grasp.normalized()`` takes it from contact points); default: from W (matrix form).
+    An ill-conditioned grasp (``tolerances.conditioning``) is decided in exact arithmetic, as
+    :func:`quasigrasp.predict_motion` decides it: its row has ``fallback`` True, and when
+    indeterminate its velocity is the exact LP vertex (no tie-break).
     """
     w, gv, bv, engine, length, status = _setup(W, g, b, engine, length_scale, hand=True)
     nb, n_q, n_c = w.shape
