@@ -93,19 +93,21 @@ def _statuses(n: int) -> tuple[dict[str, int], list[tuple[int, str, str]], dict[
     return seen, disagreements, by_shape, decided_exactly
 
 
-def test_engines_agree_on_10000_near_degenerate_grasps() -> None:
-    seen, disagreements, by_shape, decided_exactly = _statuses(10000)
+@pytest.mark.parametrize("n", [pytest.param(2000, id="2000"), pytest.param(10000, id="10000", marks=pytest.mark.slow)])
+def test_engines_agree_on_near_degenerate_grasps(n: int) -> None:
+    """The first 2,000 draws in the default run, all 10,000 in CI's slow step."""
+    seen, disagreements, by_shape, decided_exactly = _statuses(n)
     assert disagreements == []
-    # every status is drawn (most near-degenerate grasps under gravity fall: unstable); 3,797 of
-    # them (the tilted floors of three contacts, nearly dependent wrenches) are decided exactly
-    assert seen["first_order_stable"] > 300 and seen["infeasible"] > 80 and seen["unstable"] > 9000
-    assert 3000 < decided_exactly < 4500
+    # every status is drawn (most near-degenerate grasps under gravity fall: unstable); 3,797 of the
+    # 10,000 (the tilted floors of three contacts, nearly dependent wrenches) are decided exactly
+    assert seen["first_order_stable"] > 0.03 * n and seen["infeasible"] > 0.008 * n and seen["unstable"] > 0.9 * n
+    assert 0.3 * n < decided_exactly < 0.45 * n
     # the batch kernel: the status of predict_motion for every grasp
     for items in by_shape.values():
         ngs = [g.normalized() for g, _ in items]
-        batch = bk.predict_motion_batch(np.stack([n.wrench_matrix for n in ngs]),
-                                        np.stack([n.external_wrench for n in ngs]),
-                                        np.stack([n.hand_normal_velocity for n in ngs]), length_scale=np.ones(len(ngs)))
+        batch = bk.predict_motion_batch(np.stack([x.wrench_matrix for x in ngs]),
+                                        np.stack([x.external_wrench for x in ngs]),
+                                        np.stack([x.hand_normal_velocity for x in ngs]), length_scale=np.ones(len(ngs)))
         assert batch.status_names() == [status for _, status in items]
 
 
