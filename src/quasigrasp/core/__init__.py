@@ -15,16 +15,19 @@ numba or interpreted with HiGHS (:mod:`.jit`); the answers are the same.
 
 from __future__ import annotations
 
+import numpy as np
+
 __all__ = ["warm_up"]
 
 
 def warm_up() -> None:
-    """Compile (or load from the cache) the core by running each entry point on a tiny grasp."""
+    """Compile (or load from the cache) the core by running each entry point on a tiny grasp (or
+    LP): the motion and closure entry points, the batch normalisation and the fast LP engine's
+    kernels, so that a cold cache is filled in one go, not lazily in front of a user."""
     import importlib
 
-    for name in ("motion", "closure"):
-        try:
-            module = importlib.import_module(f"{__name__}.{name}")
-        except ModuleNotFoundError:  # pragma: no cover - transitional
-            continue
-        module.warm_up()
+    for name in ("motion", "closure", "scaling"):
+        importlib.import_module(f"{__name__}.{name}").warm_up()
+    importlib.import_module("quasigrasp.lp._simplex").warm_up()
+    linalg = importlib.import_module(f"{__name__}.linalg")
+    linalg.max_abs(np.zeros(3))  # the batch kernels' input check

@@ -31,10 +31,19 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
+from ..tolerances import DEFAULT_TOLERANCES
 from .jit import interpreted, jit
 
-__all__ = ["drop_roundoff_into", "interpreted", "normalize_contacts", "scale_batch", "scale_problem",
-           "twist_to_physical", "wrench_shift_into"]
+__all__ = [
+    "drop_roundoff_into",
+    "interpreted",
+    "normalize_contacts",
+    "scale_batch",
+    "scale_problem",
+    "twist_to_physical",
+    "warm_up",
+    "wrench_shift_into",
+]
 
 FloatArray = NDArray[np.float64]
 
@@ -163,3 +172,18 @@ def twist_to_physical(twist_map: FloatArray, scale: float, x: FloatArray, rtol: 
     drop_roundoff_into(out, rtol)
     for i in range(n):
         out[i] = scale * out[i] + 0.0
+
+
+def warm_up() -> None:
+    """Compile (or load) the normalisations on tiny grasps: by contact points, in matrix form (as
+    :meth:`quasigrasp.grasp.Grasp.normalized` calls them) and for a batch."""
+    w = np.array([[[0.0, 0.0, 1.0], [1.0, 1.0, 0.0], [0.0, 1.0, -0.5]]] * 2)
+    nb = w.shape[0]
+    one, pts = np.ascontiguousarray(w[0]), np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 0.5]])
+    for com in (np.zeros(0), np.array([0.0, 0.5])):
+        normalize_contacts(one, np.zeros(3), np.zeros(3), pts, np.zeros(2), com, DEFAULT_TOLERANCES.no_length,
+                           np.empty((3, 3)), np.empty(3), np.empty(3), np.empty(3), np.empty((3, 3)), np.empty(2))
+    scale_problem(one, np.zeros(3), np.zeros(3), 0.0, DEFAULT_TOLERANCES.no_length, np.empty((3, 3)), np.empty(3),
+                  np.empty(3), np.empty(3))
+    scale_batch(w, np.zeros((nb, 3)), np.zeros((nb, 3)), np.zeros(nb), DEFAULT_TOLERANCES.no_length, np.empty_like(w),
+                np.empty((nb, 3)), np.empty((nb, 3)), np.empty(nb), np.empty(nb), np.empty(nb), np.empty((nb, 3)))

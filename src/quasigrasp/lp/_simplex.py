@@ -49,6 +49,7 @@ __all__ = [
     "simplex_workspace",
     "solve_batch",
     "solve_one",
+    "warm_up",
 ]
 
 OPTIMAL = 0
@@ -564,3 +565,13 @@ def solve_batch(
             obj[b] = -np.inf
         else:
             obj[b] = np.nan
+
+
+def warm_up() -> None:
+    """Compile (or load) the fast LP engine's kernels (one LP, a batch of LPs) on a tiny LP."""
+    c, a = np.array([1.0, 1.0]), np.array([[1.0, 1.0]])
+    lo, up, cl, cu = np.array([1.0]), np.array([np.inf]), np.zeros(2), np.array([np.inf, 2.0])
+    solve_one(c, a, lo, up, cl, cu, 100, 20)
+    x, y, z = np.empty((1, 2)), np.empty((1, 1)), np.empty((1, 2))
+    solve_batch(c[None], a[None], lo[None], up[None], cl[None], cu[None], np.empty(1, dtype=np.int64),
+                np.zeros(1, dtype=np.int64), x, y, z, np.empty(1), 100, 20)
