@@ -110,19 +110,12 @@ def run_task(task: Task, options: Options, encoding: str) -> tuple[Any, int, int
 def analyze_raw(chunk: RawRecords, options: Options, watch: Watch | None = None
                 ) -> tuple[list[ResultBlock], dict[int, dict], list[int]]:
     """The results of a chunk of JSON records (see :func:`analyze_task`; ``watch``: see
-    :func:`~quasigrasp.batch.records.analyze_columns`)."""
-    lines = chunk.kind == "lines"
-
-    def where(k: int) -> dict[str, int] | None:
-        return {"line": chunk.rows[k]} if lines else None
-
+    :func:`~quasigrasp.batch.records.analyze_columns`); where each bad record is, its line, is
+    added once for all by :func:`locate_errors`."""
     if not options.fast:
         objs, _ = parse_chunk(chunk, fast=False)
-        out = list(analyze_records(objs, options.engine, options.sections, start=chunk.start,
-                                   max_contacts=options.max_contacts))
-        for k, r in enumerate(out):
-            if not r["ok"] and lines:
-                r["line"] = chunk.rows[k]
+        out = analyze_records(objs, options.engine, options.sections, start=chunk.start,
+                              max_contacts=options.max_contacts)
         return [], {r["index"]: r for r in out}, chunk.rows
     objs, colons = parse_chunk(chunk)
     groups, slow = columns_from_records(objs, start=chunk.start, colons=colons)
@@ -138,10 +131,10 @@ def analyze_raw(chunk: RawRecords, options: Options, watch: Watch | None = None
                 record = parse_exact(chunk.kind, chunk.rows[k], chunk.raws[k])
             objects.append((index, grasp_from_dict(record)))
         except Exception as exc:  # never lose the other records
-            results[index] = error_result(index, exc, where(k))
+            results[index] = error_result(index, exc)
     groups, objects, refused = over_size(groups, objects, options.max_contacts)
     for index, exc in refused:
-        results[index] = error_result(index, exc, where(index - chunk.start))
+        results[index] = error_result(index, exc)
     blocks, more = analyze_columns(groups, objects, options.sections, options.max_contacts, watch)
     results.update(more)
     return blocks, results, chunk.rows

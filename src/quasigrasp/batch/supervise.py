@@ -212,9 +212,6 @@ class _Chunk:
             self.seen[i - start] = True
             self.results[i] = r
 
-    def where(self, i: int) -> dict[str, int] | None:
-        t = self.task
-        return {"line": t.rows[i - t.start]} if t.kind == "lines" and t.rows is not None else None
 
 
 @dataclass
@@ -325,7 +322,7 @@ class Supervised:
         task = chunk.task
         for p in np.flatnonzero(~chunk.seen).tolist():  # (cannot happen: every record is accounted for)
             i = task.start + p
-            chunk.results[i] = {"index": i, "ok": False, "error": "internal: no result", **(chunk.where(i) or {})}
+            chunk.results[i] = {"index": i, "ok": False, "error": "internal: no result"}
         rows = task.rows if task.kind != "parquet" and task.rows is not None else \
             list(range(task.start, task.start + task.count))
         locate_errors(task, chunk.results, rows)
@@ -417,9 +414,9 @@ class Supervised:
             if died is None:
                 self.timed_out += 1
                 exc = GraspInputError("record_timeout", f"analysis exceeded {self.budget:g} s")
-                chunk.add([], {i: error_result(i, exc, chunk.where(i))})
+                chunk.add([], {i: error_result(i, exc)})
             else:
-                chunk.add([], {i: {"index": i, "ok": False, "error": died, **(chunk.where(i) or {})}})
+                chunk.add([], {i: {"index": i, "ok": False, "error": died}})
         else:
             for i in unit:  # each on its own: only the record at fault times out
                 self._put(chunk, [i])
