@@ -30,6 +30,7 @@ from .jit import interpreted, jit
 __all__ = [
     "conditioning_class",
     "full_rank_proved",
+    "gram_full_rank_proved",
     "interpreted",
     "least_distance",
     "least_norm_on_face",
@@ -41,7 +42,6 @@ __all__ = [
     "row_norms",
     "svd_rows",
     "transposed",
-    "well_conditioned_proved",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -295,28 +295,27 @@ def numerical_rank(a: FloatArray, rtol: float) -> int:
     return r
 
 
-def well_conditioned_unproved(a: FloatArray, high: float) -> bool:
-    """:func:`well_conditioned_proved` interpreted: never proved, so LAPACK's SVD decides."""
+def gram_full_rank_unproved(a: FloatArray, rtol: float) -> bool:
+    """:func:`gram_full_rank_proved` interpreted: never proved, so LAPACK's SVD decides (the Gram
+    matrix in Python loops would cost more than the SVD it saves)."""
     return False
 
 
-@jit(library=well_conditioned_unproved, inline=True)
-def well_conditioned_proved(a: FloatArray, high: float) -> bool:
-    """Is every singular value of ``a`` proved above ``high`` times the largest, without an SVD?
-    The Gram matrix ``G`` of the shorter side (k x k) has eigenvalues ``s_i^2``; by Cholesky,
-    ``det G = prod d_i^2``, and ``lambda_min >= det G / lambda_max^(k-1)`` with ``lambda_max <=
-    trace G`` gives ``s_min^2 / s_max^2 >= det G / trace(G)^k``: above ``2 high^2`` (a factor 2
-    for roundoff) it proves the claim. A bound, loose when several singular values are small:
-    False means only "not proved". A sixth of a Gauss-Jordan inverse's cost on a 3 x 3 Gram matrix.
+@jit(library=gram_full_rank_unproved, inline=True)
+def gram_full_rank_proved(a: FloatArray, rtol: float) -> bool:
+    """Is every singular value of ``a`` proved above ``rtol`` times the largest, without an SVD?
+    :func:`full_rank_proved` on the Gram matrix of the shorter side (eigenvalues ``s_i^2``) with
+    ``rtol^2``; False means only "not proved".
 
-    >>> proved = interpreted(well_conditioned_proved)
-    >>> bool(proved(np.eye(3), 1e-6)), bool(proved(np.diag([1.0, 1e-7, 1.0]), 1e-6))
-    (True, False)
+    Interpreted, its call of :func:`full_rank_proved` is LAPACK's "not proved", so it never proves
+    (compiled it does; :func:`conditioning_class` gives the same classes either way):
+
+    >>> bool(interpreted(gram_full_rank_proved)(np.eye(3), 1e-6))
+    False
     """
     m, n = a.shape
     k = min(m, n)
     gram = np.empty((k, k))
-    trace = 0.0
     for i in range(k):
         for j in range(i + 1):
             s = 0.0
@@ -327,25 +326,8 @@ def well_conditioned_proved(a: FloatArray, high: float) -> bool:
                 for t in range(m):
                     s += a[t, i] * a[t, j]
             gram[i, j] = s
-        trace += gram[i, i]
-    if trace <= 0.0:
-        return False
-    ratio = 1.0  # det G / trace^k, one factor per pivot
-    for j in range(k):  # Cholesky, the lower triangle in place
-        d = gram[j, j]
-        for t in range(j):
-            d -= gram[j, t] * gram[j, t]
-        if d <= 0.0:
-            return False
-        ratio *= d / trace
-        d = np.sqrt(d)
-        gram[j, j] = d
-        for i in range(j + 1, k):
-            s = gram[i, j]
-            for t in range(j):
-                s -= gram[i, t] * gram[j, t]
-            gram[i, j] = s / d
-    return ratio > 2.0 * high * high
+            gram[j, i] = s
+    return full_rank_proved(gram, rtol * rtol)
 
 
 @jit
@@ -354,8 +336,8 @@ def conditioning_class(a: FloatArray, low: float, mid: float, high: float) -> tu
     ``[mid, high)`` (ill-conditioned); else ``(2, a_r)`` when some are in ``(low, mid)``, with
     ``a_r`` the matrix without those components (the rank-deficient matrix the rank rule,
     ``mid``, already sees); else ``(0, a)`` (values at most ``low`` are exact zeros). Class 0 is
-    first tried without an SVD
-    (:func:`well_conditioned_proved`); otherwise :func:`svd_rows` decides.
+    first proved without an SVD (:func:`gram_full_rank_proved`: every singular value above
+    ``high`` times the largest); otherwise :func:`svd_rows` decides.
 
     >>> cls = interpreted(conditioning_class)
     >>> [int(cls(np.diag([1.0, d, 1.0]), 1e-12, 1e-9, 1e-6)[0]) for d in (1.0, 1e-7, 1e-10, 0.0)]
@@ -367,7 +349,7 @@ def conditioning_class(a: FloatArray, low: float, mid: float, high: float) -> tu
     k = min(m, n)
     if k == 0:
         return 0, a
-    if well_conditioned_proved(a, high):
+    if gram_full_rank_proved(a, high):
         return 0, a
     vt = np.empty((k, k))
     sv = svd_rows(a if m <= n else transposed(a), vt)
