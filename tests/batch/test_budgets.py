@@ -293,17 +293,19 @@ def test_fast_slow_record_times_out_alone(tmp_path) -> None:
 
 
 def test_kernel_group_over_its_budget_is_run_again_one_by_one(tmp_path) -> None:
-    """--fast with 0.5 ms a record: the kernel group of two 256-contact grasps (about 7 ms each in the
-    kernels) is over its 1 ms, so each is run again alone, and each times out on its own: one error
+    """--fast with 10 µs a record: the kernel group of two 256-contact grasps (2-4 ms each in the
+    kernels) is over its 20 µs, so each is run again alone, and each times out on its own: one error
     record each, in order, exactly once (wherever the child is stopped, reading or in the kernels,
-    the answer is the same)."""
+    the answer is the same). The budget is far below a record's time: a result that reaches the
+    parent before it has looked at the clock is kept (it is finished), and on a loaded machine the
+    parent may look a few milliseconds late."""
     recs = [spatial(256, seed=2), spatial(256, seed=4)]
     src = write_jsonl(tmp_path / "g.jsonl", recs)
-    summary = analyze_file(src, tmp_path / "out.jsonl", fast=True, record_timeout=5e-4, chunk_size=8,
+    summary = analyze_file(src, tmp_path / "out.jsonl", fast=True, record_timeout=1e-5, chunk_size=8,
                            progress=False)
     assert (summary.records, summary.bad, summary.timed_out) == (2, 2, 2)
     assert read_jsonl(tmp_path / "out.jsonl") == [
-        {"index": i, "ok": False, "error": timed_out(5e-4), "line": i + 1} for i in range(2)]
+        {"index": i, "ok": False, "error": timed_out(1e-5), "line": i + 1} for i in range(2)]
 
 
 def test_two_workers_with_a_timeout(tmp_path, capsys) -> None:

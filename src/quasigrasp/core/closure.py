@@ -20,8 +20,16 @@ from numpy.typing import NDArray
 
 from ..tolerances import DEFAULT_TOLERANCES, EQUILIBRIUM, FEASIBILITY, NO_LENGTH, PINV_CUTOFF, POSITIVE, RANK
 from .jit import interpreted, jit, prange
-from .linalg import lstsq_min_norm, null_space_basis, numerical_rank, transposed
-from .lp import INFEASIBLE, OPTIMAL, UNBOUNDED, lp_solve, lp_solve_new, workspace
+from .linalg import (
+    lstsq_min_norm,
+    null_space_basis,
+    numerical_rank,
+    rank_of_singular_values,
+    svd_rows,
+    transposed,
+    wide_min_norm,
+)
+from .lp import INFEASIBLE, OPTIMAL, UNBOUNDED, lp_solve, lp_solve_new, warm_start, workspace
 from .scaling import scale_problem
 
 __all__ = [
@@ -129,6 +137,18 @@ def closure_min_norm(w: FloatArray, g: FloatArray, cutoff: float) -> FloatArray:
 
 
 @jit
+def closure_rank_and_min_norm(w: FloatArray, g: FloatArray, rtol: float, cutoff: float) -> tuple[int, FloatArray]:
+    """``(closure_rank(w, rtol), closure_min_norm(w, g, cutoff))`` from one SVD of W's rows when
+    W is wide (n_q < n_c <= :data:`LARGE_N_C`, a grasp's usual shape), where both take the same."""
+    n_q, n_c = w.shape
+    if n_q < n_c <= LARGE_N_C:
+        vm = np.empty((n_q, n_q))
+        sm = svd_rows(w, vm)
+        return rank_of_singular_values(sm, rtol), wide_min_norm(w, g, cutoff, sm, vm)
+    return closure_rank(w, rtol), closure_min_norm(w, g, cutoff)
+
+
+@jit
 def closure_workspace(n_q: int, n_c: int) -> tuple[Any, ...]:
     """The workspace of the closure LPs: every one of them has the n_q rows ``W c = 0`` and at
     most n_c + 1 columns (O(n_q n_c) memory)."""
@@ -150,16 +170,35 @@ def squeezable_support(w: FloatArray, tol_pos: float, ws: tuple[Any, ...], suppo
     ``support``; the status (0 optimal, else trouble).
 
     The reference (:func:`quasigrasp.closure.squeezable_contacts`) solves one LP with n_q + n_c
-    rows; here a sequence of LPs with only the n_q rows ``W c = 0`` does it: maximise the sum
-    of the intensities not yet known to be squeezable, ``0 <= c <= 1``; every positive one is
-    added; stop when that maximum is 0. Each round adds at least one contact, and typically
-    one or two rounds suffice, each far cheaper than the big LP. With ``max_rounds`` the
-    support may be incomplete (a quick test: nothing found means no contact is squeezable).
+    rows; here a sequence of LPs with only the n_q rows ``W c = 0`` does it
+    (:func:`squeezable_rounds`). With ``max_rounds`` the support may be incomplete (a quick
+    test: nothing found means no contact is squeezable).
     """
-    n_c = w.shape[1]
+    return squeezable_rounds(box_matrix(w), tol_pos, ws, support, max_rounds, False)
+
+
+@jit
+def squeezable_rounds(a: FloatArray, tol_pos: float, ws: tuple[Any, ...], support: BoolArray, max_rounds: int,
+                      warm: bool) -> int:
+    """:func:`squeezable_support` on the matrix ``a = [W, W 1]`` of :func:`box_matrix` (its last
+    column, the box LP's r, held at 0): maximise the sum of the intensities not yet known to be
+    squeezable, ``0 <= c <= 1``; every positive one is added; stop when that maximum is 0. Each
+    round adds at least one contact; every round after the first starts from the basis the last
+    one ended in (only the costs change), and so does the first with ``warm`` (the box LP of
+    :func:`box_measure_of` just solved in ``ws``: only r's bound changes).
+    """
+    n_q, nv = a.shape
+    n_c = nv - 1
     for j in range(n_c):
         support[j] = False
-    wc, zero, lo, hi, cost, x, y, z = null_box_lp(w)
+    zero = np.zeros(n_q)
+    lo = np.zeros(nv)
+    hi = np.ones(nv)
+    hi[n_c] = 0.0
+    cost = np.zeros(nv)
+    x = np.empty(nv)
+    y = np.empty(n_q)
+    z = np.empty(nv)
     for _ in range(min(max_rounds, n_c + 1)):
         remaining = 0
         for j in range(n_c):
@@ -167,9 +206,12 @@ def squeezable_support(w: FloatArray, tol_pos: float, ws: tuple[Any, ...], suppo
             remaining += 0 if support[j] else 1
         if remaining == 0:
             return OPTIMAL
-        st = lp_solve(cost, wc, zero, zero, lo, hi, x, y, z, ws)
+        if warm:
+            warm_start(ws)
+        st = lp_solve(cost, a, zero, zero, lo, hi, x, y, z, ws)
         if st != OPTIMAL:
             return st
+        warm = True
         added = 0
         for j in range(n_c):
             if not support[j] and x[j] > tol_pos:
@@ -189,14 +231,15 @@ def squeezable_single(w: FloatArray, tol_pos: float, support: BoolArray) -> int:
 
 @jit
 def form_closure_box(w: FloatArray, tols: FloatArray, ws: tuple[Any, ...], support: BoolArray, complete: bool,
-                     always_solve: bool, c_null: FloatArray) -> tuple[int, bool, float, int]:
+                     always_solve: bool, c_null: FloatArray, rank: int = -1) -> tuple[int, bool, float, int]:
     """LP (25)–(28) with the box ``-1 <= c <= 1``, and the rank check; ``(status, closed, d, rank)``.
 
     Form closure needs rank n_q and d > 0 (every contact squeezable). ``d`` is the LP's
     optimum (0 when the LP is skipped: rank-deficient W without ``always_solve``, or, with
     ``complete``, a contact that cannot be squeezed). ``complete``: first find the whole
     squeezable support into ``support`` (strong force closure needs it). ``c_null`` receives
-    the optimal intensities (zero when the LP is skipped).
+    the optimal intensities (zero when the LP is skipped). ``rank``: W's numerical rank when the
+    caller has it (:func:`closure_rank_and_min_norm`), -1 to compute it here.
 
     The LP (25)–(28) with the box has n_q + n_c rows. With ``c = (r 1 + v) / (1 + r)`` it is
     the same as ``max r  s.t.  W v + (W 1) r = 0,  0 <= v <= 1,  r >= 0`` (n_q rows only):
@@ -204,20 +247,35 @@ def form_closure_box(w: FloatArray, tols: FloatArray, ws: tuple[Any, ...], suppo
     with r; ``W 1 = 0`` (r unbounded) is d = 1.
     """
     n_q, n_c = w.shape
+    if rank < 0:
+        rank = closure_rank(w, tols[RANK])
+    full_rank = rank == n_q
+    if complete:
+        # The box LP first: d > 0 proves every contact squeezable (c_i >= d), and then its d is the
+        # measure; otherwise the rounds find the support, starting from the box LP's basis.
+        a = box_matrix(w)
+        st, d = box_measure_of(a, ws, c_null)
+        if st != OPTIMAL:
+            return st, False, np.nan, rank
+        if d > tols[POSITIVE]:
+            for j in range(n_c):
+                support[j] = True
+        else:
+            st = squeezable_rounds(a, tols[POSITIVE], ws, support, n_c + 1, True)
+            if st != OPTIMAL:
+                return st, False, np.nan, rank
+        every = True
+        for j in range(n_c):
+            every = every and support[j]
+        if (full_rank or always_solve) and every:
+            return OPTIMAL, full_rank and d > tols[POSITIVE], d, rank
+        for j in range(n_c):
+            c_null[j] = 0.0
+        return OPTIMAL, False, 0.0, rank
     for j in range(n_c):
         c_null[j] = 0.0
-    if complete:
-        st = squeezable_support(w, tols[POSITIVE], ws, support, n_c + 1)
-        if st != OPTIMAL:
-            return st, False, np.nan, 0
-    rank = closure_rank(w, tols[RANK])
-    full_rank = rank == n_q
     if not full_rank and not always_solve:
         return OPTIMAL, False, 0.0, rank
-    if complete:
-        for j in range(n_c):
-            if not support[j]:
-                return OPTIMAL, False, 0.0, rank
     st, d = box_measure(w, ws, c_null)
     if st != OPTIMAL:
         return st, False, np.nan, rank
@@ -238,13 +296,27 @@ def with_row_sums_into(m: FloatArray, a: FloatArray, row: int) -> None:
 
 
 @jit
+def box_matrix(w: FloatArray) -> FloatArray:
+    """``[W, W 1]``: the matrix of the box LP's n_q-row form (:func:`form_closure_box`)."""
+    n_q, n_c = w.shape
+    a = np.empty((n_q, n_c + 1))
+    with_row_sums_into(w, a, 0)
+    return a
+
+
+@jit
 def box_measure(w: FloatArray, ws: tuple[Any, ...], c_null: FloatArray) -> tuple[int, float]:
     """The LP (25)-(28) with the box in its n_q-row form (:func:`form_closure_box`):
     ``(status, d)``, the optimal intensities into ``c_null``."""
-    n_q, n_c = w.shape
-    nv = n_c + 1
-    a = np.empty((n_q, nv))
-    with_row_sums_into(w, a, 0)
+    return box_measure_of(box_matrix(w), ws, c_null)
+
+
+@jit
+def box_measure_of(a: FloatArray, ws: tuple[Any, ...], c_null: FloatArray) -> tuple[int, float]:
+    """:func:`box_measure` given ``a = [W, W 1]`` (:func:`box_matrix`): ``max r  s.t.
+    W v + (W 1) r = 0,  0 <= v <= 1,  r >= 0``, ``d = r / (1 + r)``."""
+    n_q, nv = a.shape
+    n_c = nv - 1
     zero = np.zeros(n_q)
     cost = np.zeros(nv)
     cost[n_c] = -1.0
@@ -474,11 +546,11 @@ def strong_force_one(w: FloatArray, g: FloatArray, force_scale: float, tols: Flo
     n_q, n_c = w.shape
     for k in range(flags.size):
         flags[k] = False
-    st, closed, d, _ = form_closure_box(w, tols, ws, support, True, False, c_null)
+    rank, x = closure_rank_and_min_norm(w, g, tols[RANK], tols[PINV_CUTOFF])
+    st, closed, d, _ = form_closure_box(w, tols, ws, support, True, False, c_null, rank)
     if st != OPTIMAL:
         return st, np.nan, np.nan
     d = d if closed else 0.0
-    x = closure_min_norm(w, g, tols[PINV_CUTOFF])
     residual = 0.0
     for k in range(n_q):
         v = g[k]
@@ -550,6 +622,8 @@ def max_null_intensities(w: FloatArray, out: FloatArray) -> int:
     wc, zero, lo, hi, cost, x, y, z = null_box_lp(w)
     for i in range(n_c):
         cost[i] = -1.0
+        if i:
+            warm_start(ws)  # the last contact's basis: only the cost changed
         st = lp_solve(cost, wc, zero, zero, lo, hi, x, y, z, ws)
         cost[i] = 0.0
         if st != OPTIMAL:

@@ -284,8 +284,16 @@ def numerical_rank(a: FloatArray, rtol: float) -> int:
     if m == n and full_rank_proved(a, rtol):
         return n
     k = min(m, n)
-    s = svd_rows(a if m <= n else transposed(a), np.empty((k, k)))
-    top = s.max()
+    return rank_of_singular_values(svd_rows(a if m <= n else transposed(a), np.empty((k, k))), rtol)
+
+
+@jit(inline=True)
+def rank_of_singular_values(s: FloatArray, rtol: float) -> int:
+    """The number of singular values ``s`` above ``rtol`` times the largest (0 if all are 0):
+    :func:`numerical_rank`'s rule."""
+    top = 0.0
+    for v in s:
+        top = max(top, v)
     if top == 0.0:
         return 0
     r = 0
@@ -460,22 +468,9 @@ def lstsq_min_norm(a: FloatArray, b: FloatArray, cutoff: float) -> FloatArray:
     x = np.zeros(n)
     if m == 0 or n == 0:
         return x
-    if m < n:  # wide (a grasp's W): the SVD of a's m rows, a = V S U^T with (vt a)[j] = s_j u_j^T
+    if m < n:  # wide (a grasp's W): the SVD of a's m rows
         vm = np.empty((m, m))
-        sm = svd_rows(a, vm)
-        cut = (cutoff if cutoff > 0.0 else _EPS * max(m, n)) * sm.max()
-        for j in range(m):
-            if sm[j] > cut:
-                f = 0.0  # x = sum_j u_j v_j^T b / s_j = sum_j (vt a)[j] (v_j^T b) / s_j^2
-                for i in range(m):
-                    f += vm[j, i] * b[i]
-                f /= sm[j] * sm[j]
-                for t in range(n):
-                    r = 0.0
-                    for i in range(m):
-                        r += vm[j, i] * a[i, t]
-                    x[t] += r * f
-        return x
+        return wide_min_norm(a, b, cutoff, svd_rows(a, vm), vm)
     vt = np.empty((n, n))
     s = svd_rows(transposed(a), vt)  # a v_j = s_j u_j,  v_j = vt[j]
     atb = rmatvec(a, b)
@@ -488,6 +483,31 @@ def lstsq_min_norm(a: FloatArray, b: FloatArray, cutoff: float) -> FloatArray:
             f /= s[j] * s[j]
             for i in range(n):
                 x[i] += vt[j, i] * f
+    return x
+
+
+@jit
+def wide_min_norm(a: FloatArray, b: FloatArray, cutoff: float, sm: FloatArray, vm: FloatArray) -> FloatArray:
+    """:func:`lstsq_min_norm` of a wide ``a`` (m < n) given ``sm = svd_rows(a, vm)``: with
+    ``a = V S U^T``, ``(vt a)[j] = s_j u_j^T``, x is the sum over the kept j of
+    ``(vt a)[j] (v_j^T b) / s_j^2``."""
+    m, n = a.shape
+    x = np.zeros(n)
+    top = 0.0
+    for v in sm:
+        top = max(top, v)
+    cut = (cutoff if cutoff > 0.0 else _EPS * max(m, n)) * top
+    for j in range(m):
+        if sm[j] > cut:
+            f = 0.0
+            for i in range(m):
+                f += vm[j, i] * b[i]
+            f /= sm[j] * sm[j]
+            for t in range(n):
+                r = 0.0
+                for i in range(m):
+                    r += vm[j, i] * a[i, t]
+                x[t] += r * f
     return x
 
 

@@ -33,6 +33,7 @@ from ..lp._simplex import (
     _core,
     simplex_floats,
     simplex_workspace,
+    start_from_last_basis,
 )
 from ..tolerances import DEFAULT_TOLERANCES
 from .jit import interpreted, jit
@@ -57,6 +58,7 @@ __all__ = [
     "lp_solve_highs",
     "lp_solve_new",
     "spare",
+    "warm_start",
     "workspace",
 ]
 
@@ -120,6 +122,14 @@ def lp_solve(c: np.ndarray, A: np.ndarray, rl: np.ndarray, ru: np.ndarray, cl: n
         iw, fw = workspace(m, n)
     st, _ = _core(c, A, rl, ru, cl, cu, x, y, z, iw, fw, ITER_BASE + ITER_PER_VARIABLE * (m + n), BLAND_AFTER)
     return st
+
+
+@jit(inline=True)
+def warm_start(ws: tuple[Any, ...]) -> None:
+    """The next :func:`lp_solve` in ``ws`` starts from the final basis of the last one, when it
+    has the same shape (a family of LPs that differ in costs or bounds); HiGHS, which solves each
+    LP afresh, ignores it. The answer's rules do not change, only where the simplex starts."""
+    start_from_last_basis(ws[0])
 
 
 @jit

@@ -14,6 +14,12 @@ tolerance. After ``bland_after`` consecutive degenerate pivots the kernel switch
 Bland's rule (smallest eligible index enters, textbook ratio test with smallest-index
 tie-break) until a pivot makes progress: this prevents cycling (Beale's example).
 
+A warm start (:func:`start_from_last_basis`, for a family of LPs of one shape that differ in
+their costs or bounds: the rounds of the squeezable support, one cost per contact) begins
+instead at the last basis the workspace solved, refactorised for the new matrix; the
+nonbasic variables go to their new bounds, and the phase-1 costs of the loop restore
+feasibility if the new bounds broke it. A basis singular for the new matrix starts cold.
+
 ``B^{-1}`` is kept explicitly (m is tiny), updated by the product-form rank-one update and
 recomputed by Gauss-Jordan elimination with partial pivoting every ``REFACTOR_EVERY``
 pivots and before optimality/infeasibility is declared.
@@ -49,6 +55,7 @@ __all__ = [
     "simplex_workspace",
     "solve_batch",
     "solve_one",
+    "start_from_last_basis",
     "warm_up",
 ]
 
@@ -82,8 +89,10 @@ _FREE = 2
 _BASIC = 3
 
 
-#: entries of a workspace's integer array before the basis: its m_max and n_max
-_HEADER = 2
+#: entries of a workspace's integer array before the basis: its m_max and n_max, the warm-start
+#: request (:func:`start_from_last_basis`) and the shape (m, n) of the LP whose final basis the
+#: workspace holds (-1: none)
+_HEADER = 5
 
 
 @jit
@@ -96,6 +105,9 @@ def simplex_workspace(m_max: int, n_max: int, extra: int = 0) -> tuple[np.ndarra
     iw = np.empty(_HEADER + m_max + nt, dtype=np.int64)
     iw[0] = m_max
     iw[1] = n_max
+    iw[2] = 0
+    iw[3] = -1
+    iw[4] = -1
     return iw, np.empty(simplex_floats(m_max, n_max) + extra)
 
 
@@ -120,6 +132,14 @@ def _offsets(iw: np.ndarray) -> tuple[int, int, int, int, int, int, int, int, in
     o_cb = o_work + 2 * m_max * m_max
     return (_HEADER, _HEADER + m_max, 0, nt_max, 2 * nt_max, 3 * nt_max, o_binv, o_work, o_cb, o_cb + m_max,
             o_cb + 2 * m_max, o_cb + 3 * m_max, o_cb + 4 * m_max)
+
+
+@jit(inline=True)
+def start_from_last_basis(iw: np.ndarray) -> None:
+    """Make the next solve in this workspace start from the final basis of the last one (if it
+    had the same shape; else it starts cold): a warm start. Only the start changes, not the
+    answer's rules: the next LP is solved to the same tolerances."""
+    iw[2] = 1
 
 
 @jit
@@ -255,6 +275,13 @@ def _ratio(v: float, lo: float, up: float, dlt: float, phase1: bool, slack: floa
 
 
 @jit(inline=True)
+def _singular(iw: np.ndarray, it: int) -> tuple[int, int]:
+    """``(SINGULAR, it)``, the workspace's basis marked unusable for a warm start."""
+    iw[3] = -1
+    return SINGULAR, it
+
+
+@jit(inline=True)
 def _core(
     c: np.ndarray, A: np.ndarray, rl: np.ndarray, ru: np.ndarray, cl: np.ndarray,
     cu: np.ndarray, x_out: np.ndarray, y_out: np.ndarray, z_out: np.ndarray,
@@ -270,6 +297,8 @@ def _core(
     m, n = A.shape
     nt = n + m
     o_head, o_state, o_lo, o_up, o_val, o_cost, o_binv, _o_work, o_cb, o_y, o_alpha, _o_rhs, o_at = _offsets(iw)
+    warm = iw[2] == 1 and iw[3] == m and iw[4] == n
+    iw[2] = 0
     for j in range(n):
         x_out[j] = np.nan
         z_out[j] = np.nan
@@ -291,24 +320,46 @@ def _core(
         fw[o_cost + j] = c[j]
         if abs(c[j]) > cmax:
             cmax = abs(c[j])
-        if cl[j] > -np.inf:
-            iw[o_state + j] = _AT_LOWER
-            fw[o_val + j] = cl[j]
-        elif cu[j] < np.inf:
-            iw[o_state + j] = _AT_UPPER
-            fw[o_val + j] = cu[j]
-        else:
-            iw[o_state + j] = _FREE
-            fw[o_val + j] = 0.0
     for i in range(m):
         fw[o_lo + (n + i)] = rl[i]
         fw[o_up + (n + i)] = ru[i]
         fw[o_cost + (n + i)] = 0.0
-        iw[o_state + (n + i)] = _BASIC
-        iw[o_head + i] = n + i
-        for k in range(m):
-            fw[o_binv + i * m + k] = 0.0
-        fw[o_binv + i * m + i] = -1.0
+    if warm:  # the last basis; every nonbasic variable at its new bound (at its upper one if it was)
+        for j in range(nt):
+            st = iw[o_state + j]
+            if st == _BASIC:
+                continue
+            if st == _AT_UPPER and fw[o_up + j] < np.inf:
+                fw[o_val + j] = fw[o_up + j]
+            elif fw[o_lo + j] > -np.inf:
+                iw[o_state + j] = _AT_LOWER
+                fw[o_val + j] = fw[o_lo + j]
+            elif fw[o_up + j] < np.inf:
+                iw[o_state + j] = _AT_UPPER
+                fw[o_val + j] = fw[o_up + j]
+            else:
+                iw[o_state + j] = _FREE
+                fw[o_val + j] = 0.0
+        warm = _refactor(A, iw, fw)
+    if not warm:  # the all-logical basis, every structural at a finite bound (or 0 if free)
+        for j in range(n):
+            if cl[j] > -np.inf:
+                iw[o_state + j] = _AT_LOWER
+                fw[o_val + j] = cl[j]
+            elif cu[j] < np.inf:
+                iw[o_state + j] = _AT_UPPER
+                fw[o_val + j] = cu[j]
+            else:
+                iw[o_state + j] = _FREE
+                fw[o_val + j] = 0.0
+        for i in range(m):
+            iw[o_state + (n + i)] = _BASIC
+            iw[o_head + i] = n + i
+            for k in range(m):
+                fw[o_binv + i * m + k] = 0.0
+            fw[o_binv + i * m + i] = -1.0
+    iw[3] = m  # the workspace now holds a basis of an LP of this shape
+    iw[4] = n
     _basic_values(A, iw, fw)
     tol_d2 = TOL_DUAL * (1.0 + cmax)
     fresh = True
@@ -381,7 +432,7 @@ def _core(
                 fresh = True  # the updated inverse is still accurate: no refactorisation
             if not fresh:
                 if not _refactor(A, iw, fw):
-                    return SINGULAR, it
+                    return _singular(iw, it)
                 _basic_values(A, iw, fw)
                 fresh = True
                 since_refactor = 0
@@ -456,12 +507,12 @@ def _core(
                         to_upper = hit_up
                         step = ratio
                 if leave < 0:
-                    return SINGULAR, it
+                    return _singular(iw, it)
                 if step < 0.0:
                     step = 0.0
         if step == np.inf:
             if phase1:
-                return SINGULAR, it
+                return _singular(iw, it)
             return UNBOUNDED, it
         # ---- move
         if step != 0.0:
@@ -499,7 +550,7 @@ def _core(
         since_refactor += 1
         if since_refactor >= REFACTOR_EVERY:
             if not _refactor(A, iw, fw):
-                return SINGULAR, it
+                return _singular(iw, it)
             _basic_values(A, iw, fw)
             since_refactor = 0
             fresh = True
