@@ -38,8 +38,8 @@ ROOT = "quasigrasp"
 
 #: (what the layer is, the modules and packages in it), bottom first
 LAYERS: list[tuple[str, tuple[str, ...]]] = [
-    ("foundations: tolerances, input validation, writing output files in one piece",
-     ("quasigrasp.tolerances", "quasigrasp.validation", "quasigrasp.atomic")),
+    ("foundations: tolerances, input validation, writing output files in one piece, fast frozen records",
+     ("quasigrasp.tolerances", "quasigrasp.validation", "quasigrasp.atomic", "quasigrasp.frozen")),
     ("numerics: the analysis core (compiled or interpreted), the LP kernels it calls, normalisation",
      ("quasigrasp.core", "quasigrasp.lp._simplex", "quasigrasp.lp.highs", "quasigrasp.lp.problem",
       "quasigrasp.normalization")),

@@ -33,6 +33,7 @@ from . import validation
 from .core import linalg as core_linalg
 from .core import scaling as core_scaling
 from .core.jit import interpreted, is_active
+from .frozen import construct
 from .normalization import drop_roundoff
 from .tolerances import DEFAULT_TOLERANCES, Tolerances
 from .validation import GraspInputError, as_matrix, as_positive_number, as_vector
@@ -593,7 +594,7 @@ class Grasp:
             twist_map, center = np.empty((n_q, n_q)), np.empty(dim)
             length, force, vel = run(w, g, b, np.array(self.points, dtype=np.float64, order="C"), ref, com, no_length,
                                      wn, gn, bn, rows, twist_map, center)
-        result = NormalizedGrasp(wn, gn, bn, length, force, vel, rows, twist_map, center, (g, b))
+        result = construct(NormalizedGrasp, wn, gn, bn, length, force, vel, rows, twist_map, center, (g, b))
         object.__setattr__(self, "_normalized", result)
         return result
 

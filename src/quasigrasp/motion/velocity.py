@@ -228,13 +228,13 @@ def _predict_float(grasp: Grasp, engine: str, tie_break: str) -> MotionResult | 
     if code == core.NUMERICAL_TROUBLE:
         raise RuntimeError("motion: the LP engines met numerical trouble on this grasp")
     if code == core.INFEASIBLE_MOTION:
-        return MotionResult(
+        return MotionResult.of(
             MotionStatus.INFEASIBLE, None, None, None,
             crushing_intensities=fout[tail + n_q: tail + n_q + n_c] if info[core.INFO_CERTIFICATE] else None,
             message="the hand's motion violates (3'): it would crush the object",
         )
     if code == core.UNSTABLE:
-        return MotionResult(
+        return MotionResult.of(
             MotionStatus.UNSTABLE, None, None, None,
             unstable_twist=fout[tail: tail + n_q] if info[core.INFO_CERTIFICATE] else None,
             falling_acceleration=_falling(grasp),
@@ -250,7 +250,7 @@ def _predict_float(grasp: Grasp, engine: str, tie_break: str) -> MotionResult | 
     k_free = int(info[core.INFO_FREE_DIMENSION])
     kept = bout[:n_c].tolist()
     power, hand_power, residual = fout[-3:].tolist()
-    return MotionResult(
+    return MotionResult.of(
         MotionStatus.FIRST_ORDER_STABLE if unique else MotionStatus.INDETERMINATE,
         fout[:n_q],
         fout[2 * n_q: k],
