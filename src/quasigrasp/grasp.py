@@ -31,6 +31,7 @@ from numpy.typing import NDArray
 
 from . import validation
 from .core import linalg as core_linalg
+from .core import motion as core_motion
 from .core import scaling as core_scaling
 from .core.jit import interpreted, is_active
 from .frozen import construct
@@ -210,20 +211,19 @@ class Gravity:
         """
         if self.inertia is None:
             return None
-        rel = self.center_of_mass - reference
-        root = np.sqrt(self.mass)
+        out = np.empty((3, 3) if self.dimension == 2 else (6, 6))
+        run = core_motion.mass_factor_into if is_active() else interpreted(core_motion.mass_factor_into)
+        run(float(np.sqrt(self.mass)), np.array(self.center_of_mass - reference, dtype=np.float64),
+            self.inertia_factor_t(), out)
+        return out
+
+    def inertia_factor_t(self) -> FloatArray:
+        """``L^T`` with ``L L^T`` the inertia about the centre of mass (its Cholesky factor; the
+        square root for a planar object), C-ordered: what :meth:`mass_factor` and the compiled
+        motion core take. Needs the inertia."""
         if self.dimension == 2:
-            s = np.array([[-rel[1]], [rel[0]]])
-            lower = np.array([[np.sqrt(float(self.inertia))]])  # type: ignore[arg-type]
-            d = 2
-        else:
-            x, y, z = rel
-            s = -np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
-            lower = np.linalg.cholesky(np.asarray(self.inertia))  # checked positive definite
-            d = 3
-        top = np.hstack([root * np.eye(d), root * s])
-        bottom = np.hstack([np.zeros((lower.shape[0], d)), lower.T])
-        return np.vstack([top, bottom])
+            return np.array([[np.sqrt(float(self.inertia))]])  # type: ignore[arg-type]
+        return np.ascontiguousarray(np.linalg.cholesky(np.asarray(self.inertia)).T)  # checked positive definite
 
 
 @dataclass(frozen=True)

@@ -164,16 +164,18 @@ class Tolerances:
         (1e-09, 0.0)
         """
         big = n_c > EXACT_CONTACTS
-        arr = _ARRAYS.get((self, big))
+        # the default policy by identity: hashing a policy hashes its 20 fields (0.4 µs a call)
+        key = big if self is DEFAULT_TOLERANCES else (self, big)
+        arr = _ARRAYS.get(key)
         if arr is None:
             arr = np.array([getattr(self, name) for name in _FLOATS])
             if big:
                 arr[CONDITIONING] = 0.0
-            _ARRAYS[(self, big)] = arr
+            _ARRAYS[key] = arr
         return arr
 
 
-_ARRAYS: dict[tuple[Tolerances, bool], np.ndarray] = {}
+_ARRAYS: dict[tuple[Tolerances, bool] | bool, np.ndarray] = {}
 #: the most contacts of a grasp whose ill-conditioned motion is decided in exact arithmetic
 EXACT_CONTACTS = 64
 

@@ -73,7 +73,7 @@ from .lp import (
     warm_start,
     workspace,
 )
-from .scaling import scale_problem, twist_to_physical
+from .scaling import normalize_contacts, scale_problem, twist_to_physical
 
 __all__ = [
     "FIRST_ORDER_STABLE",
@@ -719,6 +719,71 @@ def motion_single(w: FloatArray, g: FloatArray, b: FloatArray, r_factor: FloatAr
 
 
 @jit
+def mass_factor_into(root: float, rel: FloatArray, lower_t: FloatArray, out: FloatArray) -> None:
+    """Into ``out``: the upper-triangular R with ``R^T R`` the mass matrix about a point r, for
+    twists ``(v, w)`` about r, built from the velocity of the centre of mass ``v_c = v + s w``
+    (``s w = w x (r - c)``, ``rel = c - r``) as ``[[sqrt(m) 1, sqrt(m) s], [0, L^T]]`` with
+    ``root = sqrt(m)`` and ``lower_t = L^T`` (``L L^T`` the inertia about c): no cancellation,
+    where factoring M itself fails once ``m |s|^2`` swamps the inertia
+    (:meth:`quasigrasp.Gravity.mass_factor`)."""
+    d = rel.size
+    n = out.shape[0]
+    for i in range(n):
+        for k in range(n):
+            out[i, k] = 0.0
+    for i in range(d):
+        out[i, i] = root
+    if d == 2:
+        out[0, 2] = root * -rel[1]
+        out[1, 2] = root * rel[0]
+        out[2, 2] = lower_t[0, 0]
+        return
+    x, y, z = rel[0], rel[1], rel[2]
+    # s = -[rel]x, entry by entry (its zeros -0.0, as numpy's negation of the cross matrix)
+    s = ((-0.0, z, -y), (-z, -0.0, x), (y, -x, -0.0))
+    for i in range(3):
+        for k in range(3):
+            out[i, 3 + k] = root * s[i][k]
+            out[3 + i, 3 + k] = lower_t[i, k]
+
+
+@jit
+def motion_of_contacts(w: FloatArray, g: FloatArray, b: FloatArray, points: FloatArray, reference: FloatArray,
+                       com: FloatArray, mass_root: float, lower_t: FloatArray, kinetic: bool, tols: FloatArray,
+                       extras: bool, tie_break_lp: bool, fout: FloatArray, bout: BoolArray,
+                       info: NDArray[np.int64]) -> tuple[int, float]:
+    """A grasp given by contact points, from its physical W, g_ext and J_n theta_dot to
+    :func:`motion_single`'s packed answer in one call: the normalisation of
+    :meth:`quasigrasp.grasp.Grasp.normalized` (:func:`quasigrasp.core.scaling.normalize_contacts`),
+    the tie-break's R (the kinetic-energy factor :func:`mass_factor_into` about the contacts'
+    centroid when ``kinetic``, else the Euclidean norm of q_dot), then :func:`motion_physical`.
+    ``(status, F)``, F the force scale."""
+    n_q, n_c = w.shape
+    dim = points.shape[1]
+    wn = np.empty((n_q, n_c))
+    gn = np.empty(n_q)
+    bn = np.empty(n_c)
+    rows = np.empty(n_q)
+    twist_map = np.empty((n_q, n_q))
+    center = np.empty(dim)
+    _, force, vel = normalize_contacts(w, g, b, points, reference, com, tols[NO_LENGTH], wn, gn, bn, rows,
+                                       twist_map, center)
+    r = np.empty((n_q, n_q))
+    if kinetic:
+        mass_factor_into(mass_root, com - center, lower_t, r)
+        for i in range(n_q):
+            for k in range(n_q):
+                r[i, k] = r[i, k] * (vel * rows[k])
+    else:
+        for i in range(n_q):
+            for k in range(n_q):
+                r[i, k] = vel * twist_map[i, k]
+    st = motion_physical(wn, gn, bn, r, tols, extras, tie_break_lp, twist_map, vel, force, g, b,
+                         workspace(n_q + 1, n_c + n_q + 1), fout, bout, info)
+    return st, force
+
+
+@jit
 def record_scratch(n_q: int, n_c: int) -> tuple[Any, ...]:
     """Scratch arrays of :func:`motion_record`, allocated once per batch chunk."""
     return (np.empty((n_q, n_c)), np.empty(n_q), np.empty(n_c), np.empty(n_q), np.empty((n_q, n_q)),
@@ -796,6 +861,12 @@ def warm_up() -> None:
     motion_single(w, g, b, r, tols, True, False, r, 1.0, 1.0, g, b, np.empty(interpreted(packed_size)(3, 3)),
                   np.empty(6, dtype=np.bool_), np.empty(INFO_SIZE, dtype=np.int64))
     force_ranges(w, g, b, 0.0, DEFAULT_TOLERANCES.feasibility, np.empty(3), np.empty(3))
+    pts = np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 0.5]])
+    for com, kinetic in ((np.zeros(0), False), (np.array([0.0, 0.5]), True)):
+        motion_of_contacts(w, g, b, pts, np.zeros(2), com, 1.0, np.ones((1, 1)), kinetic, tols, True, False,
+                           np.empty(interpreted(packed_size)(3, 3)), np.empty(6, dtype=np.bool_),
+                           np.empty(INFO_SIZE, dtype=np.int64))
+    mass_factor_into(1.0, np.zeros(3), np.eye(3), np.empty((6, 6)))
     for chol in (np.zeros((1, 0, 0)), r[None]):
         motion_batch(w[None], g[None], b[None], np.ones(1), chol, tols, 1, np.empty(1, dtype=np.int8),
                      np.empty((1, 3)), np.empty((1, 3)), np.empty((1, 3)), np.empty((1, 3), dtype=np.bool_),

@@ -34,6 +34,7 @@ from ..core import motion as core
 from ..core.jit import interpreted, resolve_engine, run_core
 from ..exact.certificates import MotionCertificate
 from ..exact.hint import near, with_hint
+from ..frozen import construct
 from ..grasp import Grasp, NormalizedGrasp, as_grasp
 from ..lp import LinearProgram
 from ..results import MotionStatus, Result, json_meta
@@ -131,7 +132,8 @@ def tie_break_factor(grasp: Grasp, ng: NormalizedGrasp, tie_break: str) -> tuple
     is well conditioned: the energy does not depend on that point) when the grasp knows its
     inertia and ``tie_break`` allows it; else the Euclidean norm of q_dot about the reference point.
     """
-    if tie_break in ("auto", "kinetic_energy") and grasp.gravity is not None and grasp.gravity.inertia is not None:
+    if kinetic_tie_break(grasp, tie_break):
+        assert grasp.gravity is not None
         if ng.center is not None:
             factor = grasp.gravity.mass_factor(ng.center)
             assert factor is not None
@@ -142,9 +144,17 @@ def tie_break_factor(grasp: Grasp, ng: NormalizedGrasp, tie_break: str) -> tuple
         assert factor is not None
         return np.ascontiguousarray(factor @ (ng.velocity_scale * ng.twist_map)), \
             "least_kinetic_energy"
+    return np.ascontiguousarray(ng.velocity_scale * ng.twist_map), "least_norm"
+
+
+def kinetic_tie_break(grasp: Grasp, tie_break: str) -> bool:
+    """Does ``tie_break`` ("auto", "kinetic_energy", "norm") pick least kinetic energy for this
+    grasp? (Only when it knows its inertia; "kinetic_energy" without it is refused.)"""
+    if tie_break in ("auto", "kinetic_energy") and grasp.gravity is not None and grasp.gravity.inertia is not None:
+        return True
     if tie_break == "kinetic_energy":
         raise GraspInputError("tie_break", "kinetic_energy needs gravity with mass and inertia (gravity.inertia)")
-    return np.ascontiguousarray(ng.velocity_scale * ng.twist_map), "least_norm"
+    return False
 
 
 def _physical(grasp: Grasp, ng: NormalizedGrasp) -> tuple[FloatArray, FloatArray]:
@@ -160,13 +170,55 @@ def run_core_motion(grasp: Grasp, ng: NormalizedGrasp, r_factor: FloatArray, eng
     over after numerical trouble of the compiled engine: ``(status, fout, bout, info)`` with the
     packed physical outputs of :func:`quasigrasp.core.motion.motion_physical`."""
     n_q, n_c = ng.wrench_matrix.shape
-    fout = np.empty(interpreted(core.packed_size)(n_q, n_c))
+    fout = np.empty(_packed_size(n_q, n_c))
     bout = np.empty(2 * n_c, dtype=np.bool_)
     info = np.empty(core.INFO_SIZE, dtype=np.int64)
     status = run_core(core.motion_single, engine, ng.wrench_matrix, ng.external_wrench, ng.hand_normal_velocity,
                       r_factor, grasp.tolerances.as_array(n_c), extras, tie_break_lp, ng.twist_map, ng.velocity_scale,
                       ng.force_scale, *_physical(grasp, ng), fout, bout, info, trouble=(core.NUMERICAL_TROUBLE,))
     return int(status), fout, bout, info
+
+
+def run_contacts_motion(grasp: Grasp, kinetic: bool, tie_break_lp: bool
+                        ) -> tuple[int, FloatArray, NDArray[np.bool_], NDArray[np.int64], float]:
+    """:func:`run_core_motion` of a grasp given by contact points whose normalised problem is not
+    made yet, on the compiled engine: one compiled call normalises and solves
+    (:func:`quasigrasp.core.motion.motion_of_contacts`, the same functions
+    :meth:`~quasigrasp.grasp.Grasp.normalized` and :func:`run_core_motion` call, the same numbers).
+    ``(status, fout, bout, info, force_scale)``."""
+    assert grasp.points is not None
+    n_q, n_c = grasp.wrench_matrix.shape
+    dim = grasp.points.shape[1]
+    fout = np.empty(_packed_size(n_q, n_c))
+    bout = np.empty(2 * n_c, dtype=np.bool_)
+    info = np.empty(core.INFO_SIZE, dtype=np.int64)
+    gravity = grasp.gravity
+    com = np.zeros(0) if gravity is None else np.array(gravity.center_of_mass, dtype=np.float64)
+    if kinetic:
+        assert gravity is not None
+        root, lower_t = float(np.sqrt(gravity.mass)), gravity.inertia_factor_t()
+    else:
+        root, lower_t = 0.0, _NO_FACTOR
+    ref = grasp.reference_point
+    # writable C-ordered copies: the array types the compiled core's cache holds
+    status, force_scale = run_core(
+        core.motion_of_contacts, "fast", np.array(grasp.wrench_matrix, order="C"), grasp.external_wrench.copy(),
+        grasp.hand_normal_velocity.copy(), np.array(grasp.points, dtype=np.float64, order="C"),
+        np.zeros(dim) if ref is None else np.array(ref, dtype=np.float64), com, root, lower_t, kinetic,
+        grasp.tolerances.as_array(n_c), True, tie_break_lp, fout, bout, info, trouble=(core.NUMERICAL_TROUBLE,))
+    return int(status), fout, bout, info, float(force_scale)
+
+
+_NO_FACTOR = np.zeros((0, 0))
+_PACKED: dict[tuple[int, int], int] = {}
+
+
+def _packed_size(n_q: int, n_c: int) -> int:
+    """:func:`quasigrasp.core.motion.packed_size`, remembered per shape."""
+    size = _PACKED.get((n_q, n_c))
+    if size is None:
+        size = _PACKED[(n_q, n_c)] = int(interpreted(core.packed_size)(n_q, n_c))
+    return size
 
 
 def predict_motion(grasp: Grasp, engine: str = "auto", tie_break: str = "auto", *, exact: bool = False
@@ -201,26 +253,39 @@ def predict_motion(grasp: Grasp, engine: str = "auto", tie_break: str = "auto", 
     certain (``exact_certificate.free_direction`` slides it sideways).
     """
     grasp = as_grasp(grasp)
-    floating = _predict_float(grasp, engine, tie_break)
+    floating, force_scale = _predict_float(grasp, engine, tie_break)
     if floating is None:  # ill-conditioned: exact arithmetic decides, whatever the engine
         return _exact_predict_motion(grasp, engine, None)
-    floating = _with_borderline(grasp, floating)
+    floating = _with_borderline(grasp, floating, force_scale)
     return _exact_predict_motion(grasp, engine, floating) if exact else floating
 
 
-def _predict_float(grasp: Grasp, engine: str, tie_break: str) -> MotionResult | None:
-    """The floating-point answer; None for an ill-conditioned grasp (``tolerances.conditioning``:
-    a singular value of the normalised W between roundoff and ``conditioning`` times the largest),
-    whose answer would depend on the engine's own tolerances."""
+def _predict_float(grasp: Grasp, engine: str, tie_break: str) -> tuple[MotionResult | None, float]:
+    """The floating-point answer and the force scale F of the normalisation; None for an
+    ill-conditioned grasp (``tolerances.conditioning``: a singular value of the normalised W
+    between roundoff and ``conditioning`` times the largest), whose answer would depend on the
+    engine's own tolerances."""
     if tie_break not in ("auto", "kinetic_energy", "norm", "lp"):
         raise GraspInputError("tie_break", f"expected auto, kinetic_energy, norm or lp, got {tie_break!r}")
     grasp = as_grasp(grasp)
     engine = engine_for(engine, grasp.n_c)  # "auto": HiGHS for big grasps
-    ng = grasp.normalized()
-    n_q, n_c = ng.wrench_matrix.shape
-    r_factor, metric_name = tie_break_factor(grasp, ng, "norm" if tie_break == "lp" else tie_break)
-    code, fout, bout, info_arr = run_core_motion(grasp, ng, r_factor, engine, True, tie_break == "lp")
-    info = info_arr.tolist()
+    n_q, n_c = grasp.wrench_matrix.shape
+    metric = "norm" if tie_break == "lp" else tie_break
+    if engine == "fast" and grasp.points is not None and "_normalized" not in grasp.__dict__:
+        kinetic = kinetic_tie_break(grasp, metric)
+        metric_name = "least_kinetic_energy" if kinetic else "least_norm"
+        code, fout, bout, info_arr, force_scale = run_contacts_motion(grasp, kinetic, tie_break == "lp")
+    else:
+        ng = grasp.normalized()
+        r_factor, metric_name = tie_break_factor(grasp, ng, metric)
+        code, fout, bout, info_arr = run_core_motion(grasp, ng, r_factor, engine, True, tie_break == "lp")
+        force_scale = ng.force_scale
+    return _motion_result(grasp, code, fout, bout, info_arr.tolist(), n_q, n_c, metric_name), force_scale
+
+
+def _motion_result(grasp: Grasp, code: int, fout: FloatArray, bout: NDArray[np.bool_], info: list[int], n_q: int,
+                   n_c: int, metric_name: str) -> MotionResult | None:
+    """The :class:`MotionResult` of the core's packed answer (:func:`run_core_motion`)."""
     k = 2 * n_q + n_c  # fout: q_dot, q_lp, forces | free (n_q x n_q) | falling twist, crushing | 3 powers
     tail = k + n_q * n_q
     if code == core.ILL_CONDITIONED:
@@ -228,14 +293,14 @@ def _predict_float(grasp: Grasp, engine: str, tie_break: str) -> MotionResult | 
     if code == core.NUMERICAL_TROUBLE:
         raise RuntimeError("motion: the LP engines met numerical trouble on this grasp")
     if code == core.INFEASIBLE_MOTION:
-        return MotionResult.of(
-            MotionStatus.INFEASIBLE, None, None, None,
+        return construct(
+            MotionResult, MotionStatus.INFEASIBLE, None, None, None,
             crushing_intensities=fout[tail + n_q: tail + n_q + n_c] if info[core.INFO_CERTIFICATE] else None,
             message="the hand's motion violates (3'): it would crush the object",
         )
     if code == core.UNSTABLE:
-        return MotionResult.of(
-            MotionStatus.UNSTABLE, None, None, None,
+        return construct(
+            MotionResult, MotionStatus.UNSTABLE, None, None, None,
             unstable_twist=fout[tail: tail + n_q] if info[core.INFO_CERTIFICATE] else None,
             falling_acceleration=_falling(grasp),
             message="the velocity formulation is unbounded (no equilibrium): unstable (Theorem 4)",
@@ -250,8 +315,8 @@ def _predict_float(grasp: Grasp, engine: str, tie_break: str) -> MotionResult | 
     k_free = int(info[core.INFO_FREE_DIMENSION])
     kept = bout[:n_c].tolist()
     power, hand_power, residual = fout[-3:].tolist()
-    return MotionResult.of(
-        MotionStatus.FIRST_ORDER_STABLE if unique else MotionStatus.INDETERMINATE,
+    return construct(
+        MotionResult, MotionStatus.FIRST_ORDER_STABLE if unique else MotionStatus.INDETERMINATE,
         fout[:n_q],
         fout[2 * n_q: k],
         tuple(["maintained" if t else "breaking" for t in kept]),
@@ -282,8 +347,9 @@ ILL_CONDITIONED_NOTE = ("decided in exact arithmetic: the wrench matrix nearly l
                         "where floating-point engines disagree")
 
 
-def _with_borderline(grasp: Grasp, result: MotionResult) -> MotionResult:
-    """``result`` marked borderline when its status was decided within tolerance of a boundary:
+def _with_borderline(grasp: Grasp, result: MotionResult, force_scale: float) -> MotionResult:
+    """``result`` marked borderline when its status was decided within tolerance of a boundary
+    (``force_scale`` the normalisation's F):
     an indeterminate velocity (always), a first-order stable one whose smallest active force
     (normalised) is within :data:`quasigrasp.exact.hint.BORDERLINE_FACTOR` tolerances of 0, an
     unstable or infeasible one without a certificate above tolerance."""
@@ -294,8 +360,7 @@ def _with_borderline(grasp: Grasp, result: MotionResult) -> MotionResult:
         forces = result.contact_forces
         borderline = False
         if forces is not None and result.active_contacts:
-            scale = grasp.normalized().force_scale
-            smallest = min(abs(float(forces[i])) for i in result.active_contacts) / scale
+            smallest = min(abs(float(forces[i])) for i in result.active_contacts) / force_scale
             borderline = near(smallest, grasp.tolerances.positive)
     elif status is MotionStatus.UNSTABLE:
         borderline = result.unstable_twist is None
