@@ -168,7 +168,7 @@ def test_a_new_literal_in_a_package_file_would_fail(monkeypatch: pytest.MonkeyPa
 
 # ----------------------------------------------------------------------------- the policies
 POLICIES = [policy.GeometryTolerances, policy.SimulationTolerances, policy.DisplayTolerances,
-            policy.SimplexTolerances]
+            policy.SimplexTolerances, policy.FrictionTolerances]
 
 
 @pytest.mark.parametrize("cls", POLICIES, ids=lambda c: c.__name__)
@@ -198,7 +198,8 @@ def test_the_core_array_is_unchanged_by_the_fields_after_it() -> None:
     (policy.Tolerances, "symmetry", 0.0), (policy.Tolerances, "same_twist", 1.5),
     (policy.Tolerances, "nnls_iterations_per_variable", 0), (policy.GeometryTolerances, "contact", float("nan")),
     (policy.SimulationTolerances, "max_halvings", 2.5), (policy.SimulationTolerances, "flat", -1e-6),
-    (policy.DisplayTolerances, "printed", True),
+    (policy.DisplayTolerances, "printed", True), (policy.FrictionTolerances, "max_bisections", 0),
+    (policy.FrictionTolerances, "conic_accuracy", float("inf")), (policy.FrictionTolerances, "grid_ratio", 1.0),
 ])
 def test_a_policy_refuses_bad_values(cls: type, field: str, bad: object) -> None:
     with pytest.raises(ValueError, match=field):
@@ -218,6 +219,13 @@ def test_the_defaults_of_the_layers_are_the_policies() -> None:
     assert project_pose.__defaults__[0] == policy.SIMULATION_TOLERANCES.projection_iterations  # type: ignore[index]
     assert resolve_indeterminate.__kwdefaults__["eps"] == policy.SIMULATION_TOLERANCES.displacement
     assert resolve_indeterminate.__kwdefaults__["flat_tol"] == policy.SIMULATION_TOLERANCES.flat
+    from quasigrasp.friction import _programs, bound, closure
+
+    friction = policy.FRICTION_TOLERANCES
+    assert friction.max_bisections == closure.MAX_BISECTIONS == bound.MAX_BISECTIONS
+    assert (friction.grid_high, friction.grid_ratio, 1.0 / friction.grid_high) == (
+        bound.GRID_HIGH, bound.GRID_RATIO, bound.GRID_LOW)
+    assert friction.conic_accuracy == _programs.CONIC_ACCURACY
 
 
 # ------------------------------------------------------------------------- one slack rule

@@ -69,7 +69,9 @@ module too, one frozen dataclass each, reached through one module constant each:
   (:mod:`quasigrasp.motion.second_order`) and the simulation study;
 * :data:`DISPLAY_TOLERANCES` (:class:`DisplayTolerances`): the drawings and the comparison
   with the paper's printed values;
-* :data:`SIMPLEX_TOLERANCES` (:class:`SimplexTolerances`): how the dense simplex pivots.
+* :data:`SIMPLEX_TOLERANCES` (:class:`SimplexTolerances`): how the dense simplex pivots;
+* :data:`FRICTION_TOLERANCES` (:class:`FrictionTolerances`): how the analyses with friction
+  search and converge (:mod:`quasigrasp.friction`).
 
 A numeric literal below 1e-3 anywhere else in the package is a test failure
 (``tests/test_tolerance_policy.py``).
@@ -95,6 +97,7 @@ __all__ = [
     "EQUILIBRIUM",
     "EXACT_CONTACTS",
     "FEASIBILITY",
+    "FRICTION_TOLERANCES",
     "GEOMETRY_TOLERANCES",
     "NO_LENGTH",
     "N_FLOATS",
@@ -107,6 +110,7 @@ __all__ = [
     "SIMULATION_TOLERANCES",
     "TWIST_ROUNDOFF",
     "DisplayTolerances",
+    "FrictionTolerances",
     "GeometryTolerances",
     "SimplexTolerances",
     "SimulationTolerances",
@@ -391,3 +395,35 @@ class SimplexTolerances:
 
 
 SIMPLEX_TOLERANCES = SimplexTolerances()
+
+
+@dataclass(frozen=True, slots=True)
+class FrictionTolerances:
+    """How the analyses with Coulomb friction (:mod:`quasigrasp.friction`) search and converge; what
+    their answers mean is decided by the grasp's :class:`Tolerances`.
+
+    ==================  ===============================================================
+    ``conic_accuracy``  the conic solver's (clarabel's) gap and feasibility tolerances
+                        (its defaults are 1e-8): the exact cone's measure is good to about
+                        this, and a measure above the grasp's ``equilibrium`` counts
+    ``max_bisections``  bisection steps of a transition in mu at most (``min_friction``, the
+                        friction bound's spatial scan): each halves the bracket, and 2^-60 of
+                        it is below roundoff
+    ``grid_high``       the friction bound's spatial scan: mu from ``1 / grid_high`` to
+                        ``grid_high``, each point ``grid_ratio`` times the last (a loss below
+    ``grid_ratio``      the grid's low end is found by bisection from 0)
+    ==================  ===============================================================
+    """
+
+    conic_accuracy: float = 1e-10
+    max_bisections: int = 60
+    grid_high: float = 1e3
+    grid_ratio: float = 1.25
+
+    def __post_init__(self) -> None:
+        _check_policy(self)
+        if self.grid_high <= 1.0 or self.grid_ratio <= 1.0:
+            raise ValueError("FrictionTolerances.grid_high and grid_ratio must be above 1")
+
+
+FRICTION_TOLERANCES = FrictionTolerances()

@@ -7,15 +7,14 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..lp import LinearProgram, solve
-from ..tolerances import DEFAULT_TOLERANCES
+from ..tolerances import FRICTION_TOLERANCES
 from ..validation import GraspInputError
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
 
-#: clarabel's gap and feasibility tolerances (its defaults are 1e-8): the exact cone's measure
-#: is then good to about this, and a measure above the grasp's ``equilibrium`` tolerance counts
-CONIC_ACCURACY = DEFAULT_TOLERANCES.roundoff * 100
+#: clarabel's gap and feasibility tolerances (:class:`quasigrasp.tolerances.FrictionTolerances`)
+CONIC_ACCURACY = FRICTION_TOLERANCES.conic_accuracy
 
 
 def conic_solver_available() -> bool:

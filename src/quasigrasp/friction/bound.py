@@ -53,6 +53,7 @@ from numpy.typing import NDArray
 from ..grasp import Grasp, as_grasp
 from ..lp import LinearProgram, solve
 from ..results import Result, ValidityStatus
+from ..tolerances import FRICTION_TOLERANCES
 from ..validation import GraspInputError
 from . import cones as fc
 
@@ -61,11 +62,11 @@ __all__ = ["FrictionBoundResult", "friction_bound"]
 FloatArray = NDArray[np.float64]
 
 #: the spatial scan's grid: mu from GRID_LOW to GRID_HIGH (three decades either side of 1), each
-#: point GRID_RATIO times the last; a loss below GRID_LOW is found by bisection from 0
-GRID_HIGH, GRID_RATIO = 1e3, 1.25
+#: point GRID_RATIO times the last; a loss below GRID_LOW is found by bisection from 0; at most
+#: MAX_BISECTIONS steps a transition (:class:`quasigrasp.tolerances.FrictionTolerances`)
+GRID_HIGH, GRID_RATIO = FRICTION_TOLERANCES.grid_high, FRICTION_TOLERANCES.grid_ratio
 GRID_LOW = 1.0 / GRID_HIGH
-#: bisection steps of a spatial transition
-MAX_BISECTIONS = 60
+MAX_BISECTIONS = FRICTION_TOLERANCES.max_bisections
 
 
 @dataclass(frozen=True)

@@ -48,6 +48,7 @@ from numpy.typing import NDArray
 from ..closure.form import unprevented_twist
 from ..grasp import Grasp, as_grasp, numerical_rank
 from ..results import ClosureStatus, Result
+from ..tolerances import FRICTION_TOLERANCES
 from ..validation import GraspInputError
 from . import cones as fc
 from ._programs import conic_solver_available, squeeze_lp, squeeze_socp
@@ -56,8 +57,8 @@ __all__ = ["FrictionalClosureResult", "frictional_closure", "min_friction"]
 
 FloatArray = NDArray[np.float64]
 
-#: bisection steps of min_friction at most (each halves the bracket: 2^-60 of it is below roundoff)
-MAX_BISECTIONS = 60
+#: bisection steps of min_friction at most (:class:`quasigrasp.tolerances.FrictionTolerances`)
+MAX_BISECTIONS = FRICTION_TOLERANCES.max_bisections
 
 
 @dataclass(frozen=True)
