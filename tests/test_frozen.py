@@ -54,6 +54,35 @@ def test_bad_calls_are_refused() -> None:
         construct(Pair, 1, a=3)
     with pytest.raises(TypeError, match="at most 2"):
         construct(Pair, 1, 2, 3)
+    with pytest.raises(TypeError, match=r"missing fields \['a'\]; unknown fields \['bb'\]"):
+        construct(Pair, bb=3)  # as many keys as fields, not the fields
+
+    @dataclasses.dataclass(frozen=True)
+    class KeywordOnly:
+        a: int = dataclasses.field(default=0, kw_only=True)
+        b: int = 1
+
+    with pytest.raises(TypeError, match="in order"):
+        construct(KeywordOnly, 5)  # KeywordOnly(5) is a=0, b=5
+
+    @dataclasses.dataclass(frozen=True)
+    class WithInitVar:
+        a: int
+        scale: dataclasses.InitVar[int] = 1
+
+    with pytest.raises(TypeError, match="in order"):
+        construct(WithInitVar, 1)
+
+    @dataclasses.dataclass(frozen=True, slots=True)
+    class Base:
+        a: int
+
+    @dataclasses.dataclass(frozen=True)
+    class Derived(Base):
+        b: int = 0
+
+    with pytest.raises(TypeError, match="slots"):
+        construct(Derived, 1)
 
     @dataclasses.dataclass(frozen=True)
     class Checked:

@@ -22,6 +22,7 @@ TypeError: Pair: missing fields ['a']
 from __future__ import annotations
 
 import dataclasses
+import inspect
 from typing import Any, TypeVar
 
 __all__ = ["construct"]
@@ -29,12 +30,15 @@ __all__ = ["construct"]
 T = TypeVar("T")
 
 _PLANS: dict[type, tuple[tuple[str, ...], dict[str, Any]]] = {}
+_NAMES: dict[type, frozenset[str]] = {}
 
 
 def _plan(cls: type) -> tuple[tuple[str, ...], dict[str, Any]]:
-    """The field names and defaults of ``cls``, checked once: no ``__post_init__``, no slots, no
-    default factories, every field in ``__init__`` (the constructor would do more than set them)."""
-    if getattr(cls, "__post_init__", None) is not None or "__slots__" in cls.__dict__:
+    """The field names and defaults of ``cls``, checked once: its ``__init__`` takes exactly the
+    fields, in order, each positional or keyword (no keyword-only fields, no ``InitVar``, no
+    hand-written constructor), and only sets them (no ``__post_init__``, no default factories, no
+    slots anywhere in its bases)."""
+    if getattr(cls, "__post_init__", None) is not None or any("__slots__" in k.__dict__ for k in cls.__mro__):
         raise TypeError(f"{cls.__name__}: has __post_init__ or slots; call the class")
     names: list[str] = []
     defaults: dict[str, Any] = {}
@@ -44,8 +48,12 @@ def _plan(cls: type) -> tuple[tuple[str, ...], dict[str, Any]]:
         names.append(f.name)
         if f.default is not dataclasses.MISSING:
             defaults[f.name] = f.default
+    params = list(inspect.signature(cls.__init__).parameters.values())[1:]
+    if [p.name for p in params] != names or any(p.kind is not p.POSITIONAL_OR_KEYWORD for p in params):
+        raise TypeError(f"{cls.__name__}: its constructor does not take exactly its fields in order; call the class")
     plan = (tuple(names), defaults)
     _PLANS[cls] = plan
+    _NAMES[cls] = frozenset(names)
     return plan
 
 
@@ -59,7 +67,7 @@ def construct(cls: type[T], *args: Any, **values: Any) -> T:
     fields_ = dict(defaults)
     fields_.update(zip(names, args, strict=False))
     fields_.update(values)
-    if len(fields_) != len(names) or (args and not values.keys().isdisjoint(names[: len(args)])):
+    if fields_.keys() != _NAMES[cls] or (args and not values.keys().isdisjoint(names[: len(args)])):
         missing = [n for n in names if n not in fields_]
         unknown = [n for n in fields_ if n not in names]
         twice = [n for n in names[: len(args)] if n in values]

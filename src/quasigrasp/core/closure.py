@@ -251,24 +251,33 @@ def form_closure_box(w: FloatArray, tols: FloatArray, ws: tuple[Any, ...], suppo
         rank = closure_rank(w, tols[RANK])
     full_rank = rank == n_q
     if complete:
-        # The box LP first: d > 0 proves every contact squeezable (c_i >= d), and then its d is the
-        # measure; otherwise the rounds find the support, starting from the box LP's basis.
-        a = box_matrix(w)
-        st, d = box_measure_of(a, ws, c_null)
-        if st != OPTIMAL:
-            return st, False, np.nan, rank
-        if d > tols[POSITIVE]:
-            for j in range(n_c):
-                support[j] = True
-        else:
-            st = squeezable_rounds(a, tols[POSITIVE], ws, support, n_c + 1, True)
+        for j in range(n_c):
+            c_null[j] = 0.0
+            support[j] = False
+        d = 0.0
+        if full_rank or always_solve:
+            # The box LP first: d > 0 proves every contact squeezable (c_i >= d), and then its d is
+            # the measure; otherwise the rounds find the support, starting from the box LP's basis.
+            a = box_matrix(w)
+            st, d = box_measure_of(a, ws, c_null)
             if st != OPTIMAL:
                 return st, False, np.nan, rank
+            if d > tols[POSITIVE]:
+                for j in range(n_c):
+                    support[j] = True
+                return OPTIMAL, full_rank, d, rank
+            st = squeezable_rounds(a, tols[POSITIVE], ws, support, n_c + 1, True)
+        else:  # rank-deficient: no form closure, only the support (no box LP)
+            st = squeezable_support(w, tols[POSITIVE], ws, support, n_c + 1)
+        if st != OPTIMAL:
+            for j in range(n_c):
+                c_null[j] = 0.0
+            return st, False, np.nan, rank
         every = True
         for j in range(n_c):
             every = every and support[j]
         if (full_rank or always_solve) and every:
-            return OPTIMAL, full_rank and d > tols[POSITIVE], d, rank
+            return OPTIMAL, False, d, rank  # every contact squeezable, but d within tolerance of 0
         for j in range(n_c):
             c_null[j] = 0.0
         return OPTIMAL, False, 0.0, rank

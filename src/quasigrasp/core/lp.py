@@ -31,6 +31,7 @@ from ..lp._simplex import (
     SINGULAR,
     UNBOUNDED,
     _core,
+    forget_warm_start,
     simplex_floats,
     simplex_workspace,
     start_from_last_basis,
@@ -101,6 +102,8 @@ def lp_solve_highs(c: np.ndarray, A: np.ndarray, rl: np.ndarray, ru: np.ndarray,
     from ..lp.highs import solve_highs_arrays
 
     m, n = A.shape
+    if isinstance(ws, tuple):
+        interpreted(forget_warm_start)(ws[0])  # HiGHS starts afresh: the request is spent
     st, xx, yy, zz, _, _ = solve_highs_arrays(c[:n], A, rl[:m], ru[:m], cl[:n], cu[:n])
     if st == SINGULAR:
         space = ws if isinstance(ws, tuple) else interpreted(workspace)(m, n)
@@ -119,6 +122,7 @@ def lp_solve(c: np.ndarray, A: np.ndarray, rl: np.ndarray, ru: np.ndarray, cl: n
     m, n = A.shape
     iw, fw = ws
     if m > iw[0] or n > iw[1]:
+        forget_warm_start(iw)
         iw, fw = workspace(m, n)
     st, _ = _core(c, A, rl, ru, cl, cu, x, y, z, iw, fw, ITER_BASE + ITER_PER_VARIABLE * (m + n), BLAND_AFTER)
     return st

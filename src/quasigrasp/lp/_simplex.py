@@ -51,6 +51,7 @@ __all__ = [
     "STATUS_NAMES",
     "UNBOUNDED",
     "basis_of",
+    "forget_warm_start",
     "simplex_floats",
     "simplex_workspace",
     "solve_batch",
@@ -140,6 +141,13 @@ def start_from_last_basis(iw: np.ndarray) -> None:
     had the same shape; else it starts cold): a warm start. Only the start changes, not the
     answer's rules: the next LP is solved to the same tolerances."""
     iw[2] = 1
+
+
+@jit(inline=True)
+def forget_warm_start(iw: np.ndarray) -> None:
+    """Withdraw a warm-start request (:func:`start_from_last_basis`) that no solve of this
+    workspace will consume (the LP went to a bigger workspace, or to HiGHS)."""
+    iw[2] = 0
 
 
 @jit
