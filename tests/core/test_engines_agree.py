@@ -130,3 +130,32 @@ def test_batch_mass_matrix_gives_the_per_grasp_kinetic_energy_tie_break() -> Non
     np.testing.assert_allclose(out.object_velocity, np.stack(ref), atol=1e-7)
     plain = bk.predict_motion_batch(np.stack(ws), np.stack(gs), np.stack(bs))
     assert (np.abs(plain.object_velocity - out.object_velocity).max(axis=1) > 1e-4).sum() > 40
+
+
+def test_warm_started_lp_families_agree_with_highs() -> None:
+    """The LP families the compiled core warm-starts (one LP per contact in max_null_intensities,
+    2 n_c LPs in the force ranges of Section IV-A) give HiGHS's optimal values, LP by LP."""
+    from quasigrasp.closure import max_null_intensities
+    from quasigrasp.motion.forces import force_indeterminacy
+
+    draws = gen.mixture(803, 400)
+    ranged = positive = 0
+    for k, d in enumerate(draws):
+        g = d.grasp()
+        w = g.normalized().wrench_matrix
+        fast, slow = max_null_intensities(w, engine="fast"), max_null_intensities(w, engine="highs")
+        np.testing.assert_allclose(fast, slow, rtol=0, atol=1e-7, err_msg=str(k))
+        positive += int(np.count_nonzero(slow > 1e-9))
+        m = qg.predict_motion(g)
+        if m.status.value not in ("first_order_stable", "indeterminate"):
+            continue
+        ff, fs = force_indeterminacy(g, m, engine="fast"), force_indeterminacy(g, m, engine="highs")
+        assert ff.unique == fs.unique, k
+        if ff.lower is not None and fs.lower is not None:
+            scale = 1.0 + float(np.max(np.abs(fs.lower)))
+            np.testing.assert_allclose(ff.lower, fs.lower, rtol=0, atol=1e-6 * scale, err_msg=str(k))
+            assert np.array_equal(np.isinf(ff.upper), np.isinf(fs.upper)), k
+            finite = np.isfinite(fs.upper)
+            np.testing.assert_allclose(ff.upper[finite], fs.upper[finite], rtol=0, atol=1e-6 * scale, err_msg=str(k))
+            ranged += 1
+    assert positive >= 200 and ranged >= 20, (positive, ranged)
