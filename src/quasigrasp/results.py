@@ -34,7 +34,6 @@ from typing import Any, ClassVar
 import numpy as np
 
 from .core.motion import NUMERICAL_TROUBLE, STATUS_NAMES
-from .frozen import construct
 
 __all__ = ["MOTION_STATUS_CODES", "ClosureStatus", "ForceStatus", "MotionStatus", "Record", "Result",
            "SecondOrderStatus", "SimulationOutcome", "ValidityStatus", "json_meta", "to_json_value"]
@@ -133,21 +132,6 @@ def to_json_value(value: Any) -> Any:
 class Record:
     """A frozen dataclass whose :meth:`to_dict` is generated from its fields (see the module
     docstring): the base of every result and of the records inside results."""
-
-    @classmethod
-    def of(cls, *args: Any, **values: Any) -> Any:
-        """``cls(*args, **values)`` at a fraction of the dataclass constructor's cost
-        (:func:`quasigrasp.frozen.construct`).
-
-        >>> from dataclasses import dataclass
-        >>> @dataclass(frozen=True)
-        ... class Pair(Record):
-        ...     a: int
-        ...     b: int = 2
-        >>> Pair.of(1) == Pair(1), Pair.of(1, b=3) == Pair(1, 3)
-        (True, True)
-        """
-        return construct(cls, *args, **values)
 
     def to_dict(self) -> dict[str, Any]:
         """The record as the JSON object of the command line: one key per field."""

@@ -748,6 +748,26 @@ def mass_factor_into(root: float, rel: FloatArray, lower_t: FloatArray, out: Flo
 
 
 @jit
+def tie_break_factor_into(kinetic: bool, mass_root: float, rel: FloatArray, lower_t: FloatArray, vel: float,
+                          rows: FloatArray, twist_map: FloatArray, out: FloatArray) -> None:
+    """Into ``out``: R with ``||R x||`` the tie-break's norm of a twist x of the normalised problem
+    whose moments are about the centre c (``twist_map = S^T D``, ``rows`` the diagonal of D, ``vel``
+    the velocity scale V). ``kinetic``: the kinetic energy, ``R = R_c V D`` with R_c the mass
+    factor about c (:func:`mass_factor_into`, ``rel`` the centre of mass minus c); else the
+    Euclidean norm of the physical q_dot, ``R = V S^T D``."""
+    n = out.shape[0]
+    if kinetic:
+        mass_factor_into(mass_root, rel, lower_t, out)
+        for i in range(n):
+            for k in range(n):
+                out[i, k] = out[i, k] * (vel * rows[k])
+        return
+    for i in range(n):
+        for k in range(n):
+            out[i, k] = vel * twist_map[i, k]
+
+
+@jit
 def motion_of_contacts(w: FloatArray, g: FloatArray, b: FloatArray, points: FloatArray, reference: FloatArray,
                        com: FloatArray, mass_root: float, lower_t: FloatArray, kinetic: bool, tols: FloatArray,
                        extras: bool, tie_break_lp: bool, fout: FloatArray, bout: BoolArray,
@@ -755,8 +775,8 @@ def motion_of_contacts(w: FloatArray, g: FloatArray, b: FloatArray, points: Floa
     """A grasp given by contact points, from its physical W, g_ext and J_n theta_dot to
     :func:`motion_single`'s packed answer in one call: the normalisation of
     :meth:`quasigrasp.grasp.Grasp.normalized` (:func:`quasigrasp.core.scaling.normalize_contacts`),
-    the tie-break's R (the kinetic-energy factor :func:`mass_factor_into` about the contacts'
-    centroid when ``kinetic``, else the Euclidean norm of q_dot), then :func:`motion_physical`.
+    the tie-break's R (:func:`tie_break_factor_into`: the kinetic energy when ``kinetic``, else
+    the Euclidean norm of q_dot), then :func:`motion_physical`.
     ``(status, F)``, F the force scale."""
     n_q, n_c = w.shape
     dim = points.shape[1]
@@ -769,15 +789,8 @@ def motion_of_contacts(w: FloatArray, g: FloatArray, b: FloatArray, points: Floa
     _, force, vel = normalize_contacts(w, g, b, points, reference, com, tols[NO_LENGTH], wn, gn, bn, rows,
                                        twist_map, center)
     r = np.empty((n_q, n_q))
-    if kinetic:
-        mass_factor_into(mass_root, com - center, lower_t, r)
-        for i in range(n_q):
-            for k in range(n_q):
-                r[i, k] = r[i, k] * (vel * rows[k])
-    else:
-        for i in range(n_q):
-            for k in range(n_q):
-                r[i, k] = vel * twist_map[i, k]
+    rel = com - center if kinetic else com  # (com is empty without gravity)
+    tie_break_factor_into(kinetic, mass_root, rel, lower_t, vel, rows, twist_map, r)
     st = motion_physical(wn, gn, bn, r, tols, extras, tie_break_lp, twist_map, vel, force, g, b,
                          workspace(n_q + 1, n_c + n_q + 1), fout, bout, info)
     return st, force
@@ -867,6 +880,8 @@ def warm_up() -> None:
                            np.empty(interpreted(packed_size)(3, 3)), np.empty(6, dtype=np.bool_),
                            np.empty(INFO_SIZE, dtype=np.int64))
     mass_factor_into(1.0, np.zeros(3), np.eye(3), np.empty((6, 6)))
+    for kinetic in (False, True):
+        tie_break_factor_into(kinetic, 1.0, np.zeros(2), np.ones((1, 1)), 1.0, np.ones(3), np.eye(3), np.empty((3, 3)))
     for chol in (np.zeros((1, 0, 0)), r[None]):
         motion_batch(w[None], g[None], b[None], np.ones(1), chol, tols, 1, np.empty(1, dtype=np.int8),
                      np.empty((1, 3)), np.empty((1, 3)), np.empty((1, 3)), np.empty((1, 3), dtype=np.bool_),

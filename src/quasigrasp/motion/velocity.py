@@ -31,7 +31,7 @@ from numpy.typing import NDArray
 
 from ..closure.size import engine_for
 from ..core import motion as core
-from ..core.jit import interpreted, resolve_engine, run_core
+from ..core.jit import interpreted, is_active, resolve_engine, run_core
 from ..exact.certificates import MotionCertificate
 from ..exact.hint import near, with_hint
 from ..frozen import construct
@@ -131,20 +131,29 @@ def tie_break_factor(grasp: Grasp, ng: NormalizedGrasp, tie_break: str) -> tuple
     Least kinetic energy (``R^T R`` the mass matrix, taken about the normalisation's centre where it
     is well conditioned: the energy does not depend on that point) when the grasp knows its
     inertia and ``tie_break`` allows it; else the Euclidean norm of q_dot about the reference point.
+    Built by :func:`quasigrasp.core.motion.tie_break_factor_into`, as the one-call path
+    (:func:`run_contacts_motion`) builds it inside the core.
     """
-    if kinetic_tie_break(grasp, tie_break):
-        assert grasp.gravity is not None
-        if ng.center is not None:
-            factor = grasp.gravity.mass_factor(ng.center)
-            assert factor is not None
-            scale = ng.velocity_scale * ng.row_scale
-            return np.ascontiguousarray(factor * scale[None, :]), "least_kinetic_energy"
+    kinetic = kinetic_tie_break(grasp, tie_break)
+    name = "least_kinetic_energy" if kinetic else "least_norm"
+    gravity = grasp.gravity
+    if kinetic and ng.center is None:  # matrix form: the mass factor about the reference point
+        assert gravity is not None
         ref = grasp.reference_point if grasp.reference_point is not None else np.zeros(grasp.dimension)
-        factor = grasp.gravity.mass_factor(ref)
+        factor = gravity.mass_factor(ref)
         assert factor is not None
-        return np.ascontiguousarray(factor @ (ng.velocity_scale * ng.twist_map)), \
-            "least_kinetic_energy"
-    return np.ascontiguousarray(ng.velocity_scale * ng.twist_map), "least_norm"
+        return np.ascontiguousarray(factor @ (ng.velocity_scale * ng.twist_map)), name
+    out = np.empty_like(ng.twist_map)
+    if kinetic:
+        assert gravity is not None and ng.center is not None
+        root, rel = float(np.sqrt(gravity.mass)), gravity.center_of_mass - ng.center
+        lower_t = gravity.inertia_factor_t()
+    else:
+        root, rel, lower_t = 0.0, np.zeros(0), _NO_FACTOR
+    run = core.tie_break_factor_into if is_active() else interpreted(core.tie_break_factor_into)
+    run(kinetic, root, np.array(rel, dtype=np.float64), lower_t, float(ng.velocity_scale), ng.row_scale,
+        ng.twist_map, out)
+    return out, name
 
 
 def kinetic_tie_break(grasp: Grasp, tie_break: str) -> bool:
