@@ -115,16 +115,16 @@ def simplex_workspace(m_max: int, n_max: int, extra: int = 0) -> tuple[np.ndarra
 @jit(inline=True)
 def simplex_floats(m_max: int, n_max: int) -> int:
     """The length of the simplex's part of a workspace's float array."""
-    return 4 * (m_max + n_max) + 3 * m_max * m_max + 4 * m_max + n_max * m_max
+    return 4 * (m_max + n_max) + 3 * m_max * m_max + 4 * m_max + n_max
 
 
 @jit(inline=True)
 def _offsets(iw: np.ndarray) -> tuple[int, int, int, int, int, int, int, int, int, int, int, int, int]:
     """Where the working arrays start in a workspace ``(iw, fw)``: ``head`` and ``state`` in
     ``iw``; ``lo, up, val, cost`` (``m + n`` each), ``binv`` (m x m, row-major), ``work``
-    (m x 2m), ``cb, y, alpha, rhs`` (m each) and ``at`` (n x m) in ``fw`` (m, n: the LP's size;
-    each array has room for ``m_max``, ``n_max``). The simplex indexes these two arrays, not
-    views of them: each view would cost an atomic reference count."""
+    (m x 2m), ``cb, y, alpha, rhs`` (m each) and ``dj`` (n, the structurals' reduced costs) in
+    ``fw`` (m, n: the LP's size; each array has room for ``m_max``, ``n_max``). The simplex
+    indexes these two arrays, not views of them: each view would cost an atomic reference count."""
     m_max = iw[0]
     n_max = iw[1]
     nt_max = m_max + n_max
@@ -159,7 +159,7 @@ def basis_of(iw: np.ndarray, m: int) -> np.ndarray:
 @jit(inline=True)
 def _refactor(A: np.ndarray, iw: np.ndarray, fw: np.ndarray) -> bool:
     """Invert the basis matrix (columns ``head`` of ``[A -I]``) into ``binv``; False if singular."""
-    o_head, _o_state, _o_lo, _o_up, _o_val, _o_cost, o_binv, o_work, _o_cb, _o_y, _o_alpha, _o_rhs, _o_at = _offsets(iw)
+    o_head, _o_state, _o_lo, _o_up, _o_val, _o_cost, o_binv, o_work, _o_cb, _o_y, _o_alpha, _o_rhs, _o_dj = _offsets(iw)
     m, n = A.shape
     for i in range(m):
         for k in range(2 * m):
@@ -205,7 +205,7 @@ def _refactor(A: np.ndarray, iw: np.ndarray, fw: np.ndarray) -> bool:
 @jit(inline=True)
 def _basic_values(A: np.ndarray, iw: np.ndarray, fw: np.ndarray) -> None:
     """Recompute the basic values ``x_B = -B^{-1} N x_N`` from the nonbasic ones."""
-    o_head, o_state, _o_lo, _o_up, o_val, _o_cost, o_binv, _o_work, _o_cb, _o_y, _o_alpha, o_rhs, _o_at = _offsets(iw)
+    o_head, o_state, _o_lo, _o_up, o_val, _o_cost, o_binv, _o_work, _o_cb, _o_y, _o_alpha, o_rhs, _o_dj = _offsets(iw)
     m, n = A.shape
     for i in range(m):
         fw[o_rhs + i] = 0.0
@@ -226,12 +226,12 @@ def _basic_values(A: np.ndarray, iw: np.ndarray, fw: np.ndarray) -> None:
 
 
 @jit(inline=True)
-def _accurate(iw: np.ndarray, fw: np.ndarray, n: int, m: int) -> bool:
+def _accurate(A: np.ndarray, iw: np.ndarray, fw: np.ndarray, n: int, m: int) -> bool:
     """Whether the current values and ``y`` satisfy ``[A -I] (x, s) = 0`` and
     ``B^T y = c_B`` to ``TOL_ACCURATE`` (relative): then the optimality (or infeasibility) certificate
     is exact enough without refactorising the updated ``B^{-1}``. (The workspace arrays may be
     larger than the LP: ``n`` and ``m`` are its size.)"""
-    o_head, _o_state, _o_lo, _o_up, o_val, _o_cost, _o_binv, _o_work, o_cb, o_y, _o_alpha, _o_rhs, o_at = _offsets(iw)
+    o_head, _o_state, _o_lo, _o_up, o_val, _o_cost, _o_binv, _o_work, o_cb, o_y, _o_alpha, _o_rhs, _o_dj = _offsets(iw)
     scale = 1.0
     for j in range(n + m):
         v = abs(fw[o_val + j])
@@ -240,7 +240,7 @@ def _accurate(iw: np.ndarray, fw: np.ndarray, n: int, m: int) -> bool:
     for i in range(m):
         s = -fw[o_val + (n + i)]
         for j in range(n):
-            s += fw[o_at + j * m + i] * fw[o_val + j]
+            s += A[i, j] * fw[o_val + j]
         if abs(s) > TOL_ACCURATE * scale:
             return False
     ymax = 1.0
@@ -252,7 +252,7 @@ def _accurate(iw: np.ndarray, fw: np.ndarray, n: int, m: int) -> bool:
         if j < n:
             d = fw[o_cb + r]
             for i in range(m):
-                d -= fw[o_at + j * m + i] * fw[o_y + i]
+                d -= A[i, j] * fw[o_y + i]
         else:
             d = fw[o_cb + r] + fw[o_y + (j - n)]
         if abs(d) > TOL_ACCURATE * ymax:
@@ -304,7 +304,7 @@ def _core(
     """
     m, n = A.shape
     nt = n + m
-    o_head, o_state, o_lo, o_up, o_val, o_cost, o_binv, _o_work, o_cb, o_y, o_alpha, _o_rhs, o_at = _offsets(iw)
+    o_head, o_state, o_lo, o_up, o_val, o_cost, o_binv, _o_work, o_cb, o_y, o_alpha, _o_rhs, o_dj = _offsets(iw)
     warm = iw[2] == 1 and iw[3] == m and iw[4] == n
     iw[2] = 0
     for j in range(n):
@@ -321,8 +321,6 @@ def _core(
             return INFEASIBLE, 0
     cmax = 0.0
     for j in range(n):
-        for i in range(m):
-            fw[o_at + j * m + i] = A[i, j]  # A^T: contiguous columns for pricing and alpha
         fw[o_lo + j] = cl[j]
         fw[o_up + j] = cu[j]
         fw[o_cost + j] = c[j]
@@ -404,39 +402,58 @@ def _core(
         bland = degenerate >= bland_after
         q = -1
         qdir = 0.0
-        best = 0.0
-        for j in range(nt):
-            st = iw[o_state + j]
-            if st == _BASIC or fw[o_lo + j] == fw[o_up + j]:
-                continue
-            if j < n:
-                d = 0.0 if phase1 else fw[o_cost + j]
-                for i in range(m):
-                    d -= fw[o_at + j * m + i] * fw[o_y + i]
-            else:
-                d = fw[o_y + (j - n)]
-            if st == _AT_LOWER:
-                if d >= -tol_d:
+        if bland:
+            for j in range(nt):
+                st = iw[o_state + j]
+                if st == _BASIC or fw[o_lo + j] == fw[o_up + j]:
                     continue
-                dr = 1.0
-            elif st == _AT_UPPER:
-                if d <= tol_d:
-                    continue
-                dr = -1.0
-            else:
-                if abs(d) <= tol_d:
-                    continue
-                dr = -1.0 if d > 0.0 else 1.0
-            if bland:
+                if j < n:
+                    d = 0.0 if phase1 else fw[o_cost + j]
+                    for i in range(m):
+                        d -= A[i, j] * fw[o_y + i]
+                else:
+                    d = fw[o_y + (j - n)]
+                if st == _AT_LOWER:
+                    if d >= -tol_d:
+                        continue
+                    dr = 1.0
+                elif st == _AT_UPPER:
+                    if d <= tol_d:
+                        continue
+                    dr = -1.0
+                else:
+                    if abs(d) <= tol_d:
+                        continue
+                    dr = -1.0 if d > 0.0 else 1.0
                 q = j
                 qdir = dr
                 break
-            if abs(d) > best:
-                best = abs(d)
-                q = j
-                qdir = dr
+        else:
+            # Dantzig's rule without branches in the loop (their mispredictions were most of its
+            # time): each column's score is its reduced cost's violation in its improving
+            # direction (0 when it cannot enter); the first largest score above tol_d enters
+            best = tol_d
+            qd = 0.0
+            for j in range(n):  # the structurals' reduced costs c_j - A_j^T y, row by row of A (contiguous)
+                fw[o_dj + j] = 0.0 if phase1 else fw[o_cost + j]
+            for i in range(m):
+                yi = fw[o_y + i]
+                for j in range(n):
+                    fw[o_dj + j] -= A[i, j] * yi
+            for j in range(nt):
+                st = iw[o_state + j]
+                d = fw[o_dj + j] if j < n else fw[o_y + (j - n)]
+                sc = -d if st == _AT_LOWER else (d if st == _AT_UPPER else abs(d))
+                sc = 0.0 if (st == _BASIC or fw[o_lo + j] == fw[o_up + j]) else sc
+                better = sc > best
+                best = sc if better else best
+                q = j if better else q
+                qd = d if better else qd
+            if q >= 0:
+                st = iw[o_state + q]
+                qdir = 1.0 if st == _AT_LOWER else (-1.0 if st == _AT_UPPER else (-1.0 if qd > 0.0 else 1.0))
         if q < 0:
-            if not fresh and _accurate(iw, fw, n, m):
+            if not fresh and _accurate(A, iw, fw, n, m):
                 fresh = True  # the updated inverse is still accurate: no refactorisation
             if not fresh:
                 if not _refactor(A, iw, fw):
@@ -456,7 +473,7 @@ def _core(
             for r in range(m):
                 s = 0.0
                 for i in range(m):
-                    s += fw[o_binv + r * m + i] * fw[o_at + q * m + i]
+                    s += fw[o_binv + r * m + i] * A[i, q]
                 fw[o_alpha + r] = s
         else:
             for r in range(m):
