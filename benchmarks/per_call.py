@@ -10,7 +10,10 @@ from the points and normals with numpy, then ``scipy.optimize.linprog(method="hi
 velocity formulation (13), (3') (status only, no uniqueness test). Ratios are scipy / ours.
 
 The batch rows time :func:`quasigrasp.predict_motion_batch` (``batch_kernels``) on the whole
-draw (n_c 3..18) and on 200-contact grasps, against the same scipy loop on a sample.
+draw (n_c 3..18) and on 200-contact grasps, each against the scipy loop on the same grasps, timed
+the same way: the loop's total time over a sample of them (``--scipy-sample`` per n_c) divided by
+their number, as the batch's total time is divided by its grasps. (The per-call rows' baseline, a
+median at 8 contacts, is printed for the batch row too: ``vs 8-contact median``.)
 """
 
 from __future__ import annotations
@@ -53,6 +56,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--grasps", type=int, default=400)
     ap.add_argument("--batch", type=int, default=10000)
+    ap.add_argument("--scipy-sample", type=int, default=100, help="grasps per n_c for the batch rows' scipy loop")
     args = ap.parse_args()
     n = args.grasps
     rng = np.random.default_rng(8)
@@ -97,7 +101,12 @@ def main() -> None:
     for dr in draws:
         bk.predict_motion_batch(dr.wrench, dr.external, dr.hand)
     batch_us = (time.perf_counter() - t) / (per * 16) * 1e6
-    rows.append((f"predict_motion_batch, {per * 16} grasps n_c 3-18, per grasp", batch_us, 500))
+    sample = min(per, args.scipy_sample)
+    t = time.perf_counter()
+    for dr in draws:
+        for i in range(sample):
+            naive_scipy(dr.points[i], dr.normals[i], dr.external[i], dr.hand[i])
+    scipy_batch = (time.perf_counter() - t) / (sample * 16) * 1e6
     big = draw_grasps(rng, 200, 100)
     t = time.perf_counter()
     out = bk.predict_motion_batch(big.wrench, big.external, big.hand)
@@ -110,6 +119,9 @@ def main() -> None:
         ratio = "" if name.startswith("scipy") else f"{scipy_us / us:8.1f}x"
         tgt = "" if target is None else f">={target:g}x"
         print(f"{name:<52} {us:9.1f} {ratio:>9} {tgt:>7}")
+    print(f"{'scipy loop on the batch grasps (n_c 3-18), per grasp':<52} {scipy_batch:9.1f}")
+    print(f"{f'predict_motion_batch, {per * 16} grasps n_c 3-18, per grasp':<52} {batch_us:9.1f} "
+          f"{scipy_batch / batch_us:8.1f}x {'>=500x':>7}  (vs 8-contact median: {scipy_us / batch_us:.1f}x)")
     print(f"{'predict_motion_batch, n_c = 200, per grasp':<52} {big_us:9.1f} {scipy_big / big_us:8.1f}x "
           f"{'':>7}  (scipy at n_c = 200: {scipy_big:.0f} us; statuses {np.bincount(out.status, minlength=4)[:4]})")
 

@@ -376,6 +376,9 @@ def test_bad_input() -> None:
     w[1, 0, 1] = 0.0  # grasp 1, contact 1: normal (0, 0)
     assert error(lambda: bk.form_closure_batch(w)) == (
         "W[1]", "W[1]: column 1 has a zero force part (zero normal)")
+    w[1, 0, 0] = 0.0  # two zero normals in grasp 1: the first is named
+    assert error(lambda: bk.strong_force_closure_batch(w, np.zeros((2, 3)))) == (
+        "W[1]", "W[1]: column 0 has a zero force part (zero normal)")
     assert error(lambda: bk.predict_motion_batch(np.ones((1, 3, 1)), np.zeros((1, 3)), engine="simplex")) == (
         "engine", "engine: expected one of auto, fast, highs, got 'simplex'")
 
@@ -386,3 +389,25 @@ def test_empty_batch_and_warm_up() -> None:
     assert len(r) == 0 and r.object_velocity.shape == (0, 3)
     fc, d = bk.form_closure_batch(np.zeros((0, 6, 2)))
     assert fc.shape == d.shape == (0,)
+
+
+def test_the_zero_normal_check_is_numpy_s_on_random_stacks() -> None:
+    """The compiled one-pass check of zero force parts finds the column numpy's ``any`` finds (the
+    first in grasp, then column order), planar and spatial, with and without zero normals."""
+    from quasigrasp.core.linalg import zero_force_column, zero_force_column_numpy
+
+    rng = np.random.default_rng(31)
+    found = 0
+    for trial in range(400):
+        n_q = 3 if trial % 2 else 6
+        nf = 2 if n_q == 3 else 3
+        w = rng.normal(size=(int(rng.integers(1, 6)), n_q, int(rng.integers(1, 7))))
+        w[rng.random(w.shape) < 0.35] = 0.0  # zeros everywhere, some force parts all zero
+        expected = zero_force_column_numpy(w, nf)
+        assert zero_force_column(w, nf) == expected
+        if expected >= 0:
+            found += 1
+            k, i = divmod(expected, w.shape[2])
+            assert not w[k, :nf, i].any() and all(w[kk, :nf, ii].any() for kk in range(k + 1)
+                                                   for ii in range(w.shape[2]) if (kk, ii) < (k, i))
+    assert 50 < found < 390

@@ -206,6 +206,14 @@ def test_a_policy_refuses_bad_values(cls: type, field: str, bad: object) -> None
         cls(**{field: bad})
 
 
+@pytest.mark.parametrize(("field", "other"), [("grid_high", "grid_ratio"), ("grid_ratio", "grid_high")])
+def test_the_friction_grid_error_names_only_the_bad_field(field: str, other: str) -> None:
+    with pytest.raises(ValueError) as exc:
+        policy.FrictionTolerances(**{field: 0.5})
+    assert str(exc.value) == f"FrictionTolerances.{field} must be above 1, got 0.5"
+    assert other not in str(exc.value)
+
+
 def test_the_defaults_of_the_layers_are_the_policies() -> None:
     from quasigrasp.geometry import DEFAULT_CONTACT_TOLERANCE
     from quasigrasp.grasp import clean_roundoff

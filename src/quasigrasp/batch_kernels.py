@@ -40,7 +40,7 @@ from numpy.typing import ArrayLike, NDArray
 from .core import closure as core_closure
 from .core import motion as core_motion
 from .core.jit import interpreted, is_active, resolve_engine
-from .core.linalg import max_abs, max_abs_numpy
+from .core.linalg import max_abs, max_abs_numpy, zero_force_column, zero_force_column_numpy
 from .core.lp import workspace
 from .core.motion import (
     FIRST_ORDER_STABLE,
@@ -136,9 +136,9 @@ def _check(W: ArrayLike, g: ArrayLike | None, b: ArrayLike | None, need_g: bool,
     if need_b and bv.shape != (nb, n_c):
         raise GraspInputError("b", f"expected shape ({nb}, {n_c}), got {bv.shape}")
     nf = 2 if n_q == 3 else 3
-    zero = ~w[:, :nf].any(axis=1)
-    if zero.any():
-        k, i = np.argwhere(zero)[0]
+    first = (zero_force_column if is_active() else zero_force_column_numpy)(w, nf)
+    if first >= 0:
+        k, i = divmod(first, n_c)
         raise GraspInputError(f"W[{k}]", f"column {i} has a zero force part (zero normal)")
     return w, gv, bv
 

@@ -422,8 +422,9 @@ class FrictionTolerances:
 
     def __post_init__(self) -> None:
         _check_policy(self)
-        if self.grid_high <= 1.0 or self.grid_ratio <= 1.0:
-            raise ValueError("FrictionTolerances.grid_high and grid_ratio must be above 1")
+        for name in ("grid_high", "grid_ratio"):
+            if getattr(self, name) <= 1.0:
+                raise ValueError(f"FrictionTolerances.{name} must be above 1, got {getattr(self, name)!r}")
 
 
 FRICTION_TOLERANCES = FrictionTolerances()

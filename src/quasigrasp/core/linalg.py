@@ -42,6 +42,7 @@ __all__ = [
     "row_norms",
     "svd_rows",
     "transposed",
+    "zero_force_column",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -201,6 +202,34 @@ def max_abs(a: FloatArray) -> float:
         if v > big:
             big = v
     return big
+
+
+def zero_force_column_numpy(w: FloatArray, nf: int) -> int:
+    """:func:`zero_force_column` by numpy (what the interpreted core calls)."""
+    zero = np.flatnonzero(~w[:, :nf].any(axis=1))
+    return int(zero[0]) if zero.size else -1
+
+
+@jit(library=zero_force_column_numpy)
+def zero_force_column(w: FloatArray, nf: int) -> int:
+    """The first column of a stack of wrench matrices ``w`` (B, n_q, n_c) whose force part (its first
+    ``nf`` rows) is zero, as the flat index ``k * n_c + i`` of grasp k's column i (-1 if none): a
+    zero normal, which the batch kernels refuse. One pass (numpy's ``any`` over an axis took
+    longer than the finite check of :func:`max_abs`).
+
+    >>> w = np.ones((2, 3, 2)); w[1, :2, 1] = 0.0
+    >>> interpreted(zero_force_column)(w, 2), zero_force_column_numpy(w, 2)
+    (3, 3)
+    """
+    nb, _, n_c = w.shape
+    for k in range(nb):
+        for i in range(n_c):
+            zero = True
+            for r in range(nf):
+                zero = zero and w[k, r, i] == 0.0
+            if zero:
+                return k * n_c + i
+    return -1
 
 
 @jit
