@@ -392,8 +392,9 @@ def test_empty_batch_and_warm_up() -> None:
 
 
 def test_the_zero_normal_check_is_numpy_s_on_random_stacks() -> None:
-    """The compiled one-pass check of zero force parts finds the column numpy's ``any`` finds (the
-    first in grasp, then column order), planar and spatial, with and without zero normals."""
+    """The one-pass check of zero force parts (its loops, as Python and compiled) finds the column
+    numpy's ``any`` finds (the first in grasp, then column order), planar and spatial, with and
+    without zero normals."""
     from quasigrasp.core.linalg import zero_force_column, zero_force_column_numpy
 
     rng = np.random.default_rng(31)
@@ -404,7 +405,9 @@ def test_the_zero_normal_check_is_numpy_s_on_random_stacks() -> None:
         w = rng.normal(size=(int(rng.integers(1, 6)), n_q, int(rng.integers(1, 7))))
         w[rng.random(w.shape) < 0.35] = 0.0  # zeros everywhere, some force parts all zero
         expected = zero_force_column_numpy(w, nf)
-        assert zero_force_column(w, nf) == expected
+        assert zero_force_column.py_func(w, nf) == expected  # the loops, as Python
+        if HAVE_NUMBA:
+            assert zero_force_column(w, nf) == expected  # and compiled
         if expected >= 0:
             found += 1
             k, i = divmod(expected, w.shape[2])
