@@ -19,7 +19,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..tolerances import DEFAULT_TOLERANCES, EQUILIBRIUM, FEASIBILITY, NO_LENGTH, PINV_CUTOFF, POSITIVE, RANK
-from .jit import interpreted, jit, prange
+from .jit import borrowed, interpreted, jit, prange
 from .linalg import (
     lstsq_min_norm,
     null_space_basis,
@@ -37,6 +37,7 @@ __all__ = [
     "closure_workspace",
     "form_closure_batch",
     "form_closure_box",
+    "form_closure_chunk",
     "form_closure_record",
     "form_closure_rows",
     "form_closure_single",
@@ -45,6 +46,7 @@ __all__ = [
     "squeezable_single",
     "squeezable_support",
     "strong_force_batch",
+    "strong_force_chunk",
     "strong_force_one",
     "strong_force_record",
     "strong_force_single",
@@ -678,13 +680,27 @@ def form_closure_record(w: FloatArray, length: float, tols: FloatArray, ws: tupl
 def form_closure_batch(w: FloatArray, length: FloatArray, tols: FloatArray, nchunks: int, status: NDArray[np.int8],
                        closed: BoolArray, measure: FloatArray) -> None:
     """:func:`form_closure_record` for a stack of physical W, ``prange`` over chunks."""
-    nb, n_q, n_c = w.shape
+    _, n_q, n_c = w.shape
     for ch in prange(nchunks):
         ws = closure_workspace(n_q, n_c)
         support = np.empty(n_c, dtype=np.bool_)
         c_null = np.empty(n_c)
-        for i in range(ch, nb, nchunks):
-            status[i], closed[i], measure[i] = form_closure_record(w[i], length[i], tols, ws, support, c_null)
+        form_closure_chunk(w, length, tols, ch, nchunks, ws, support, c_null, status, closed, measure)
+
+
+@jit
+def form_closure_chunk(w: FloatArray, length: FloatArray, tols: FloatArray, first: int, step: int,
+                       ws: tuple[Any, ...], support: BoolArray, c_null: FloatArray, status: NDArray[np.int8],
+                       closed: BoolArray, measure: FloatArray) -> None:
+    """The grasps ``first, first + step, ...`` of :func:`form_closure_batch` in one workspace, every
+    array borrowed (as :func:`strong_force_chunk`)."""
+    nb = w.shape[0]
+    w, length, tols, support, c_null = borrowed(w), borrowed(length), borrowed(tols), borrowed(support), \
+        borrowed(c_null)
+    status, closed, measure = borrowed(status), borrowed(closed), borrowed(measure)
+    ws = (borrowed(ws[0]), borrowed(ws[1]))
+    for i in range(first, nb, step):
+        status[i], closed[i], measure[i] = form_closure_record(w[i], length[i], tols, ws, support, c_null)
 
 
 @jit
@@ -707,20 +723,38 @@ def strong_force_batch(w: FloatArray, g: FloatArray, length: FloatArray, tols: F
                        measure: FloatArray) -> None:
     """:func:`strong_force_record` for a stack of physical grasps, ``prange`` over chunks; form
     closure and its measure too (as :func:`form_closure_batch` gives them)."""
-    nb, n_q, n_c = w.shape
+    _, n_q, n_c = w.shape
     for ch in prange(nchunks):
         ws = closure_workspace(n_q, n_c)
         support = np.empty(n_c, dtype=np.bool_)
         c_row = np.empty(n_c)
         c_null = np.empty(n_c)
         flags = np.empty(4, dtype=np.bool_)
-        for i in range(ch, nb, nchunks):
-            st, o, d = strong_force_record(w[i], g[i], length[i], tols, ws, c_row, support, c_null, flags)
-            status[i] = st
-            sfc[i] = flags[FLAG_STRONG]
-            objective[i] = o
-            closed[i] = flags[FLAG_FORM_CLOSURE]
-            measure[i] = d
+        strong_force_chunk(w, g, length, tols, ch, nchunks, ws, c_row, support, c_null, flags, status, sfc, objective,
+                           closed, measure)
+
+
+@jit
+def strong_force_chunk(w: FloatArray, g: FloatArray, length: FloatArray, tols: FloatArray, first: int, step: int,
+                       ws: tuple[Any, ...], c_row: FloatArray, support: BoolArray, c_null: FloatArray,
+                       flags: BoolArray, status: NDArray[np.int8], sfc: BoolArray, objective: FloatArray,
+                       closed: BoolArray, measure: FloatArray) -> None:
+    """The grasps ``first, first + step, ...`` of :func:`strong_force_batch` in one workspace, every
+    array borrowed (:func:`quasigrasp.core.jit.borrowed`: no reference counts per grasp; they are
+    this call's arguments, alive until it returns)."""
+    nb = w.shape[0]
+    w, g, length, tols = borrowed(w), borrowed(g), borrowed(length), borrowed(tols)
+    c_row, support, c_null, flags = borrowed(c_row), borrowed(support), borrowed(c_null), borrowed(flags)
+    status, sfc, objective = borrowed(status), borrowed(sfc), borrowed(objective)
+    closed, measure = borrowed(closed), borrowed(measure)
+    ws = (borrowed(ws[0]), borrowed(ws[1]))
+    for i in range(first, nb, step):
+        st, o, d = strong_force_record(w[i], g[i], length[i], tols, ws, c_row, support, c_null, flags)
+        status[i] = st
+        sfc[i] = flags[FLAG_STRONG]
+        objective[i] = o
+        closed[i] = flags[FLAG_FORM_CLOSURE]
+        measure[i] = d
 
 
 def warm_up() -> None:

@@ -46,6 +46,7 @@ __all__ = [
     "HAVE_NUMBA",
     "CoreFunction",
     "activate",
+    "borrowed",
     "cache_directory",
     "interpreted",
     "is_active",
@@ -91,6 +92,7 @@ class CoreFunction:
         self.dispatcher: Any = None
         self.library: Callable[..., Any] | None = None  # run instead when interpreted (see jit)
         self.lp_call = False
+        self.compiled: Callable[[], Any] | None = None  # builds the compiled form itself (see borrowed)
         self.__name__ = func.__name__
         self.__qualname__ = func.__qualname__
         self.__module__ = func.__module__
@@ -137,6 +139,52 @@ def jit(func: Callable[..., Any] | None = None, *, parallel: bool = False,
         return cf
 
     return wrap(func) if func is not None else wrap
+
+
+def _borrowed_intrinsic() -> Any:
+    """numba's form of :func:`borrowed`: the array's fields copied, its meminfo and parent left null."""
+    from numba import types
+    from numba.core import cgutils
+    from numba.core.extending import intrinsic
+
+    @intrinsic
+    def _borrowed(typingctx: Any, arr: Any) -> Any:
+        if not isinstance(arr, types.Array):
+            return None
+
+        def codegen(context: Any, builder: Any, signature: Any, args: Any) -> Any:
+            src = context.make_array(arr)(context, builder, value=args[0])
+            out = context.make_array(arr)(context, builder)
+            out.meminfo = cgutils.get_null_value(out.meminfo.type)
+            out.parent = cgutils.get_null_value(out.parent.type)
+            for field in ("nitems", "itemsize", "data", "shape", "strides"):
+                setattr(out, field, getattr(src, field))
+            return out._getvalue()
+
+        return arr(arr), codegen
+
+    return _borrowed
+
+
+@jit
+def borrowed(a: Any) -> Any:
+    """``a`` itself, borrowed: compiled, the same array (same data, shape and strides) without its
+    reference count, so that passing it, and every view of it, to another compiled function costs
+    no atomic count up and down; interpreted, ``a``.
+
+    Why: numba counts a reference up at the entry of a compiled call for each array it is passed,
+    and down at each exit, and its pruning of those counts gives up on functions as big as the
+    simplex's LP call; ``perf`` on the batch motion kernel found ``NRT_incref``/``NRT_decref``
+    41 % of its time (2.66 -> 2.07 µs a grasp with the batch loop's arrays borrowed).
+
+    The rule that makes it safe: borrow only a function's own *arguments*, use the borrowed arrays
+    only inside that function and the calls it makes, and never return or keep them (the caller
+    owns the memory for the whole call). Only functions that return scalars do.
+    """
+    return a
+
+
+borrowed.compiled = _borrowed_intrinsic
 
 
 #: numba's options for the core (part of the cache key). error_model="numpy": no zero-division
@@ -211,6 +259,9 @@ def activate() -> None:
             if directory is not None:
                 numba.config.CACHE_DIR = str(directory)
             for cf in _REGISTRY:
+                if cf.compiled is not None:
+                    cf.dispatcher = cf.compiled()
+                    continue
                 cf.dispatcher = numba.njit(cache=True, parallel=cf.parallel, inline="always" if cf.inline else "never",
                                            **NJIT_OPTIONS)(cf.py_func)
         finally:
@@ -218,6 +269,8 @@ def activate() -> None:
         # bind every call between core functions (and prange) to numba's objects
         for cf in _REGISTRY:
             g = cf.py_func.__globals__
+            if g is globals():  # this module's one core function, borrowed, is an intrinsic: nothing to bind
+                continue
             for key, value in list(g.items()):
                 if isinstance(value, CoreFunction) and value.dispatcher is not None:
                     g[key] = value.dispatcher

@@ -54,7 +54,7 @@ from ..tolerances import (
     ROUNDOFF,
     TWIST_ROUNDOFF,
 )
-from .jit import interpreted, jit, prange
+from .jit import borrowed, interpreted, jit, prange
 from .linalg import conditioning_class, least_norm_on_face, null_space_basis, numerical_rank
 from .lp import (
     INFEASIBLE,
@@ -96,6 +96,7 @@ __all__ = [
     "interpreted",
     "largest_dual_support",
     "motion_batch",
+    "motion_chunk",
     "motion_one",
     "motion_physical",
     "motion_record",
@@ -669,7 +670,13 @@ def motion_physical(w: FloatArray, g: FloatArray, b: FloatArray, r_factor: Float
     (``q_dot = V S^T D x``, ``c = F c_n``; ``twist_map = S^T D``), packed into ``fout``
     (:func:`packed_size`: q_dot, q_lp, forces, unit free directions, unit falling twist,
     crushing intensities, power, hand power, residual; NaN where the status has none) and
-    ``bout`` (maintained, active). The status code."""
+    ``bout`` (maintained, active). The status code. Every argument is borrowed
+    (:func:`quasigrasp.core.jit.borrowed`) for the calls below: no reference counts for them."""
+    w, g, b, r_factor, tols, twist_map = borrowed(w), borrowed(g), borrowed(b), borrowed(r_factor), borrowed(tols), \
+        borrowed(twist_map)
+    g_phys, b_phys, fout, bout, info = borrowed(g_phys), borrowed(b_phys), borrowed(fout), borrowed(bout), \
+        borrowed(info)
+    ws = (borrowed(ws[0]), borrowed(ws[1]))
     n_q, n_c = w.shape
     rtol = tols[TWIST_ROUNDOFF]
     k = 2 * n_q + n_c
@@ -853,15 +860,36 @@ def motion_batch(w: FloatArray, g: FloatArray, b: FloatArray, length: FloatArray
                  forces: FloatArray, maintained: BoolArray, residual: FloatArray) -> None:
     """:func:`motion_record` for a stack of physical grasps, ``prange`` over ``nchunks`` chunks
     (``chol`` (B, n_q, n_q), or (B, 0, 0) without mass matrices)."""
-    nb, n_q, n_c = w.shape
+    _, n_q, n_c = w.shape
     for ch in prange(nchunks):
         ws = workspace(n_c + n_q + 1, 2 * n_c + n_q + 1)
         scratch = record_scratch(n_q, n_c)
-        for i in range(ch, nb, nchunks):
-            st, res = motion_record(w[i], g[i], b[i], length[i], chol[i], tols, ws, scratch, q_dot[i], q_lp[i],
-                                    forces[i], maintained[i])
-            status[i] = st
-            residual[i] = res
+        motion_chunk(w, g, b, length, chol, tols, ch, nchunks, ws, scratch, status, q_dot, q_lp, forces, maintained,
+                     residual)
+
+
+@jit
+def motion_chunk(w: FloatArray, g: FloatArray, b: FloatArray, length: FloatArray, chol: FloatArray,
+                 tols: FloatArray, first: int, step: int, ws: tuple[Any, ...], scratch: tuple[Any, ...],
+                 status: NDArray[np.int8], q_dot: FloatArray, q_lp: FloatArray, forces: FloatArray,
+                 maintained: BoolArray, residual: FloatArray) -> None:
+    """The grasps ``first, first + step, ...`` of :func:`motion_batch` by :func:`motion_record`, in
+    one workspace and scratch, every array borrowed (:func:`quasigrasp.core.jit.borrowed`: no
+    reference counts per grasp; they are this call's arguments, alive until it returns)."""
+    nb = w.shape[0]
+    w, g, b, length, chol, tols = borrowed(w), borrowed(g), borrowed(b), borrowed(length), borrowed(chol), \
+        borrowed(tols)
+    status, q_dot, q_lp, forces = borrowed(status), borrowed(q_dot), borrowed(q_lp), borrowed(forces)
+    maintained, residual = borrowed(maintained), borrowed(residual)
+    ws = (borrowed(ws[0]), borrowed(ws[1]))
+    s0, s1, s2, s3, s4, s5, s6, s7, s8, s9, s10 = scratch
+    scratch = (borrowed(s0), borrowed(s1), borrowed(s2), borrowed(s3), borrowed(s4), borrowed(s5), borrowed(s6),
+               borrowed(s7), borrowed(s8), borrowed(s9), borrowed(s10))
+    for i in range(first, nb, step):
+        st, res = motion_record(w[i], g[i], b[i], length[i], chol[i], tols, ws, scratch, q_dot[i], q_lp[i],
+                                forces[i], maintained[i])
+        status[i] = st
+        residual[i] = res
 
 
 def warm_up() -> None:
