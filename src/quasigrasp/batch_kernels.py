@@ -40,7 +40,7 @@ from numpy.typing import ArrayLike, NDArray
 from .core import closure as core_closure
 from .core import motion as core_motion
 from .core.jit import interpreted, is_active, resolve_engine
-from .core.linalg import max_abs, max_abs_numpy, zero_force_column, zero_force_column_numpy
+from .core.linalg import zero_force_column, zero_force_column_numpy
 from .core.lp import workspace
 from .core.motion import (
     FIRST_ORDER_STABLE,
@@ -90,6 +90,13 @@ def _nchunks(nb: int, n_c: int) -> int:
     return max(1, min(nb, 1 if threads == 1 else 8 * threads))
 
 
+def _largest_magnitude(arr: FloatArray) -> float:
+    """``max |a_i|`` (0 when empty), NaN or inf when an entry is: numpy's max and min propagate NaN,
+    and their SIMD passes beat a compiled loop, whose NaN-aware maximum does not vectorise (22 µs
+    against 8 µs for the 18,750 numbers of 625 planar 10-contact W)."""
+    return max(float(arr.max()), -float(arr.min())) if arr.size else 0.0
+
+
 def _array(value: ArrayLike, field: str) -> FloatArray:
     """A real float array (any shape) or GraspInputError naming ``field``."""
     try:
@@ -102,7 +109,7 @@ def _array(value: ArrayLike, field: str) -> FloatArray:
     arr = np.asarray(arr, dtype=np.float64, order="C")  # writable and C-ordered: the compiled kernels' one type
     if not arr.flags.writeable:
         arr = arr.copy()
-    big = (max_abs if is_active() else max_abs_numpy)(arr.reshape(-1))  # one pass when compiled
+    big = _largest_magnitude(arr)
     if not np.isfinite(big):
         raise GraspInputError(field, "contains non-finite numbers")
     if big > MAX_MAGNITUDE:

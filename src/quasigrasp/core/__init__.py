@@ -30,5 +30,4 @@ def warm_up() -> None:
         importlib.import_module(f"{__name__}.{name}").warm_up()
     importlib.import_module("quasigrasp.lp._simplex").warm_up()
     linalg = importlib.import_module(f"{__name__}.linalg")
-    linalg.max_abs(np.zeros(3))  # the batch kernels' input check
-    linalg.zero_force_column(np.ones((1, 3, 1)), 2)
+    linalg.zero_force_column(np.ones((1, 3, 1)), 2)  # the batch kernels' input check

@@ -35,10 +35,10 @@ __all__ = [
     "least_distance",
     "least_norm_on_face",
     "lstsq_min_norm",
-    "max_abs",
     "nnls",
     "null_space_basis",
     "numerical_rank",
+    "proved_by_inverse",
     "row_norms",
     "svd_rows",
     "transposed",
@@ -178,32 +178,6 @@ def row_norms(x: FloatArray) -> FloatArray:
     return out
 
 
-def max_abs_numpy(a: FloatArray) -> float:
-    """:func:`max_abs` by numpy (what the interpreted core calls)."""
-    if not np.all(np.isfinite(a)):
-        return float("nan")
-    return float(np.abs(a).max()) if a.size else 0.0
-
-
-@jit(library=max_abs_numpy)
-def max_abs(a: FloatArray) -> float:
-    """The largest ``|a_i|`` of a flat array (0 when empty), NaN when an entry is not finite:
-    the batch kernels' input check in one pass (numpy's ``isfinite``, ``abs`` and ``max`` take
-    three, and a tenth of a batch's time).
-
-    >>> float(interpreted(max_abs)(np.array([1.0, -3.0]))), bool(np.isnan(max_abs_numpy(np.array([np.inf]))))
-    (3.0, True)
-    """
-    big = 0.0
-    for i in range(a.size):
-        v = abs(a[i])
-        if not v <= 1.7976931348623157e308:  # inf or NaN
-            return np.nan
-        if v > big:
-            big = v
-    return big
-
-
 def zero_force_column_numpy(w: FloatArray, nf: int) -> int:
     """:func:`zero_force_column` by numpy (what the interpreted core calls)."""
     zero = np.flatnonzero(~w[:, :nf].any(axis=1))
@@ -265,12 +239,24 @@ def full_rank_proved(a: FloatArray, rtol: float) -> bool:
     """
     n = a.shape[0]
     work = np.empty((n, 2 * n))
-    norm_a = 0.0
     for i in range(n):
         for k in range(n):
             work[i, k] = a[i, k]
+    return proved_by_inverse(work, n, rtol)
+
+
+@jit(inline=True)
+def proved_by_inverse(work: FloatArray, n: int, rtol: float) -> bool:
+    """:func:`full_rank_proved`'s test in place: ``work`` (n x 2n) holds the square matrix in its
+    left half, and its inverse, by Gauss-Jordan elimination with partial pivoting, replaces it
+    (one buffer for the callers that build the matrix themselves: the Gram matrix of
+    :func:`gram_full_rank_proved`)."""
+    norm_a = 0.0
+    for i in range(n):
+        for k in range(n):
+            v = work[i, k]
             work[i, n + k] = 0.0
-            norm_a += a[i, k] * a[i, k]
+            norm_a += v * v
         work[i, n + i] = 1.0
     for col in range(n):
         piv = col
@@ -344,15 +330,16 @@ def gram_full_rank_proved(a: FloatArray, rtol: float) -> bool:
     :func:`full_rank_proved` on the Gram matrix of the shorter side (eigenvalues ``s_i^2``) with
     ``rtol^2``; False means only "not proved".
 
-    Interpreted, its call of :func:`full_rank_proved` is LAPACK's "not proved", so it never proves
-    (compiled it does; :func:`conditioning_class` gives the same classes either way):
+    The interpreted core calls :func:`gram_full_rank_unproved` instead, which never proves
+    (LAPACK's SVD then decides; :func:`conditioning_class` gives the same classes either way); its
+    own body, run as Python, proves as the compiled one does:
 
-    >>> bool(interpreted(gram_full_rank_proved)(np.eye(3), 1e-6))
-    False
+    >>> bool(interpreted(gram_full_rank_proved)(np.eye(3), 1e-6)), gram_full_rank_unproved(np.eye(3), 1e-6)
+    (True, False)
     """
     m, n = a.shape
     k = min(m, n)
-    gram = np.empty((k, k))
+    work = np.empty((k, 2 * k))  # the Gram matrix in its left half, for proved_by_inverse
     for i in range(k):
         for j in range(i + 1):
             s = 0.0
@@ -362,9 +349,9 @@ def gram_full_rank_proved(a: FloatArray, rtol: float) -> bool:
             else:
                 for t in range(m):
                     s += a[t, i] * a[t, j]
-            gram[i, j] = s
-            gram[j, i] = s
-    return full_rank_proved(gram, rtol * rtol)
+            work[i, j] = s
+            work[j, i] = s
+    return proved_by_inverse(work, k, rtol * rtol)
 
 
 @jit

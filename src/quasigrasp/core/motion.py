@@ -506,7 +506,7 @@ def motion_one(w: FloatArray, g: FloatArray, b: FloatArray, r_factor: FloatArray
         return UNSTABLE
     if st != OPTIMAL:
         return NUMERICAL_TROUBLE
-    x = np.empty(n_q)
+    x = x_out  # the LP's q_dot, in place (the representative replaces it below when it differs)
     for k in range(n_q):
         x[k] = -y_rows[k]
         x_lp[k] = x[k]
