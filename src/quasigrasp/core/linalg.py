@@ -40,12 +40,14 @@ __all__ = [
     "numerical_rank",
     "proved_by_inverse",
     "row_norms",
+    "rows_full_rank_proved",
     "svd_rows",
     "transposed",
     "zero_force_column",
 ]
 
 FloatArray = NDArray[np.float64]
+BoolArray = NDArray[np.bool_]
 _EPS = float(np.finfo(np.float64).eps)
 
 
@@ -223,6 +225,11 @@ def full_rank_proved_by_svd(a: FloatArray, rtol: float) -> bool:
     return False
 
 
+def full_rank_proved_by_svd_of_rows(w: FloatArray, mask: BoolArray, n: int, rtol: float) -> bool:
+    """:func:`rows_full_rank_proved` interpreted: never proved (as :func:`full_rank_proved_by_svd`)."""
+    return False
+
+
 @jit(library=full_rank_proved_by_svd, inline=True)
 def full_rank_proved(a: FloatArray, rtol: float) -> bool:
     """Is the square matrix ``a`` proved to have full numerical rank (every singular value above
@@ -242,6 +249,27 @@ def full_rank_proved(a: FloatArray, rtol: float) -> bool:
     for i in range(n):
         for k in range(n):
             work[i, k] = a[i, k]
+    return proved_by_inverse(work, n, rtol)
+
+
+@jit(library=full_rank_proved_by_svd_of_rows, inline=True)
+def rows_full_rank_proved(w: FloatArray, mask: BoolArray, n: int, rtol: float) -> bool:
+    """:func:`full_rank_proved` of the n x n matrix whose rows are the columns of ``w`` in ``mask``
+    (``W[:, mask]^T``, n of them), without making that matrix: its rows go straight into the
+    elimination's buffer (the same numbers in the same order, so the same answer).
+
+    >>> w = np.array([[1.0, 0.0, 2.0], [0.0, 0.0, 1.0]])
+    >>> bool(interpreted(rows_full_rank_proved)(w, np.array([True, False, True]), 2, 1e-9))
+    True
+    """
+    n_q, n_c = w.shape
+    work = np.empty((n, 2 * n))
+    r = 0
+    for j in range(n_c):
+        if mask[j]:
+            for k in range(n_q):
+                work[r, k] = w[k, j]
+            r += 1
     return proved_by_inverse(work, n, rtol)
 
 

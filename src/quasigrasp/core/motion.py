@@ -55,7 +55,7 @@ from ..tolerances import (
     TWIST_ROUNDOFF,
 )
 from .jit import borrowed, interpreted, jit, prange
-from .linalg import conditioning_class, least_norm_on_face, null_space_basis, numerical_rank
+from .linalg import conditioning_class, least_norm_on_face, null_space_basis, numerical_rank, rows_full_rank_proved
 from .lp import (
     INFEASIBLE,
     OPTIMAL,
@@ -455,7 +455,7 @@ def crushes(w: FloatArray, b: FloatArray, tiny: float, tol_feas: float, ws: tupl
 def motion_one(w: FloatArray, g: FloatArray, b: FloatArray, r_factor: FloatArray, tols: FloatArray,
                extras: bool, tie_break_lp: bool, ws: tuple[Any, ...], x_out: FloatArray, x_lp: FloatArray,
                c_out: FloatArray, maint: BoolArray, active: BoolArray, free: FloatArray,
-               info: NDArray[np.int64], cert: FloatArray) -> int:
+               info: NDArray[np.int64], cert: FloatArray, marks: BoolArray) -> int:
     """The motion of one normalised grasp (see the module docstring); its status code.
 
     Outputs: ``x_out`` the representative q_dot (the unique one, or the least ``||R q||``
@@ -465,6 +465,7 @@ def motion_one(w: FloatArray, g: FloatArray, b: FloatArray, r_factor: FloatArray
     ``free[:, :k]`` the free directions (eq 43) with ``k = info[INFO_FREE_DIMENSION]``,
     Corollaries 5.2 / 5.3 in ``info``, and the certificate (``cert[:n_q]`` the falling
     twist of an unstable grasp, ``cert[n_q:]`` the crushing intensities of an infeasible one).
+    ``marks`` (2 n_c booleans) is scratch: the tight and the positive contacts.
     """
     n_q, n_c = w.shape
     tol_rank = tols[RANK]
@@ -512,18 +513,19 @@ def motion_one(w: FloatArray, g: FloatArray, b: FloatArray, r_factor: FloatArray
         x_lp[k] = x[k]
     for i in range(n_c):
         c_out[i] = max(c_lp[i], 0.0)
-    tight = np.empty(n_c, dtype=np.bool_)
-    positive = np.empty(n_c, dtype=np.bool_)
+    tight = marks[:n_c]  # the scratch of the classification (2 n_c), the caller's
+    positive = marks[n_c: 2 * n_c]
     n_p = classify_contacts(w, x, c_out, b, tol_feas, tol_pos, tight, positive, maint)  # maint: kept at x
-    a_p = rows_of(w, positive)
     unique = False
-    if n_p >= n_q and numerical_rank(a_p, tol_rank) == n_q:
-        unique = True  # W_P^T d = 0 forces d = 0
+    if n_p == n_q and rows_full_rank_proved(w, positive, n_q, tol_rank):
+        unique = True  # W_P square and proved nonsingular (the common vertex): W_P^T d = 0 forces d = 0
+    elif n_p >= n_q and numerical_rank(rows_of(w, positive), tol_rank) == n_q:
+        unique = True
     elif numerical_rank(rows_of(w, tight), tol_rank) == n_q:
         zmask = np.empty(n_c, dtype=np.bool_)
         for i in range(n_c):
             zmask[i] = tight[i] and not positive[i]
-        stc, unique = uniqueness_cone_is_trivial(a_p, rows_of(w, zmask), tols[OPTIMALITY], ws)
+        stc, unique = uniqueness_cone_is_trivial(rows_of(w, positive), rows_of(w, zmask), tols[OPTIMALITY], ws)
         if stc != OPTIMAL:
             return NUMERICAL_TROUBLE
     status = FIRST_ORDER_STABLE if unique else INDETERMINATE
@@ -535,7 +537,8 @@ def motion_one(w: FloatArray, g: FloatArray, b: FloatArray, r_factor: FloatArray
             rest = np.empty(n_c, dtype=np.bool_)
             for i in range(n_c):
                 rest[i] = not positive[i]
-            xr, found = least_norm_on_face(a_p, entries_of(b, positive), rows_of(w, rest), entries_of(b, rest),
+            xr, found = least_norm_on_face(rows_of(w, positive), entries_of(b, positive), rows_of(w, rest),
+                                           entries_of(b, rest),
                                            r_factor, tol_rank, tols[EQUILIBRIUM], tols[ROUNDOFF])
             if found:
                 for k in range(n_q):
@@ -688,7 +691,7 @@ def motion_physical(w: FloatArray, g: FloatArray, b: FloatArray, r_factor: Float
     for j in range(fout.size):
         fout[j] = np.nan
     st = motion_one(w, g, b, r_factor, tols, extras, tie_break_lp, ws, x, x_lp, c, bout[:n_c], bout[n_c:], free,
-                    info, cert)
+                    info, cert, np.empty(2 * n_c, dtype=np.bool_))
     tail = k + n_q * n_q
     if st <= INDETERMINATE:  # first_order_stable or indeterminate
         q_dot = fout[:n_q]
@@ -808,7 +811,7 @@ def record_scratch(n_q: int, n_c: int) -> tuple[Any, ...]:
     """Scratch arrays of :func:`motion_record`, allocated once per batch chunk."""
     return (np.empty((n_q, n_c)), np.empty(n_q), np.empty(n_c), np.empty(n_q), np.empty((n_q, n_q)),
             np.empty((n_q, n_q)), np.empty(n_q), np.empty(n_c, dtype=np.bool_), np.empty((n_q, n_q)),
-            np.empty(INFO_SIZE, dtype=np.int64), np.empty(n_q + n_c))
+            np.empty(INFO_SIZE, dtype=np.int64), np.empty(n_q + n_c), np.empty(2 * n_c, dtype=np.bool_))
 
 
 @jit
@@ -822,7 +825,7 @@ def motion_record(w: FloatArray, g: FloatArray, b: FloatArray, length: float, ch
     the output rows (NaN, and no contact maintained, unless the status is first_order_stable or
     indeterminate); ``(status, residual)``. ``scratch`` from :func:`record_scratch`."""
     n_q, n_c = w.shape
-    wn, gn, bn, rows, twist_map, r_factor, x, active, free, info, cert = scratch
+    wn, gn, bn, rows, twist_map, r_factor, x, active, free, info, cert, marks = scratch
     length, force, vel = scale_problem(w, g, b, length, tols[NO_LENGTH], wn, gn, bn, rows)
     twist_map[:, :] = 0.0
     r_factor[:, :] = 0.0
@@ -836,7 +839,7 @@ def motion_record(w: FloatArray, g: FloatArray, b: FloatArray, length: float, ch
         for k in range(n_q):
             r_factor[k, k] = vel * rows[k]
     st = motion_one(wn, gn, bn, r_factor, tols, False, False, ws, x, q_lp, forces, maintained, active, free, info,
-                    cert)
+                    cert, marks)
     if st > INDETERMINATE:
         for k in range(n_q):
             q_dot[k] = np.nan
@@ -882,9 +885,9 @@ def motion_chunk(w: FloatArray, g: FloatArray, b: FloatArray, length: FloatArray
     status, q_dot, q_lp, forces = borrowed(status), borrowed(q_dot), borrowed(q_lp), borrowed(forces)
     maintained, residual = borrowed(maintained), borrowed(residual)
     ws = (borrowed(ws[0]), borrowed(ws[1]))
-    s0, s1, s2, s3, s4, s5, s6, s7, s8, s9, s10 = scratch
+    s0, s1, s2, s3, s4, s5, s6, s7, s8, s9, s10, s11 = scratch
     scratch = (borrowed(s0), borrowed(s1), borrowed(s2), borrowed(s3), borrowed(s4), borrowed(s5), borrowed(s6),
-               borrowed(s7), borrowed(s8), borrowed(s9), borrowed(s10))
+               borrowed(s7), borrowed(s8), borrowed(s9), borrowed(s10), borrowed(s11))
     for i in range(first, nb, step):
         st, res = motion_record(w[i], g[i], b[i], length[i], chol[i], tols, ws, scratch, q_dot[i], q_lp[i],
                                 forces[i], maintained[i])
