@@ -41,6 +41,7 @@ __all__ = [
     "proved_by_inverse",
     "row_norms",
     "rows_full_rank_proved",
+    "rows_into",
     "svd_rows",
     "transposed",
     "zero_force_column",
@@ -262,15 +263,23 @@ def rows_full_rank_proved(w: FloatArray, mask: BoolArray, n: int, rtol: float) -
     >>> bool(interpreted(rows_full_rank_proved)(w, np.array([True, False, True]), 2, 1e-9))
     True
     """
-    n_q, n_c = w.shape
     work = np.empty((n, 2 * n))
+    rows_into(w, mask, work)
+    return proved_by_inverse(work, n, rtol)
+
+
+@jit(inline=True)
+def rows_into(w: FloatArray, mask: BoolArray, out: FloatArray) -> int:
+    """``W[:, mask]^T`` (the columns of ``w`` in ``mask``, as rows) into the first rows and columns
+    of ``out``; their number."""
+    n_q, n_c = w.shape
     r = 0
     for j in range(n_c):
         if mask[j]:
             for k in range(n_q):
-                work[r, k] = w[k, j]
+                out[r, k] = w[k, j]
             r += 1
-    return proved_by_inverse(work, n, rtol)
+    return r
 
 
 @jit(inline=True)

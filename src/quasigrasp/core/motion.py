@@ -55,7 +55,14 @@ from ..tolerances import (
     TWIST_ROUNDOFF,
 )
 from .jit import borrowed, interpreted, jit, prange
-from .linalg import conditioning_class, least_norm_on_face, null_space_basis, numerical_rank, rows_full_rank_proved
+from .linalg import (
+    conditioning_class,
+    least_norm_on_face,
+    null_space_basis,
+    numerical_rank,
+    rows_full_rank_proved,
+    rows_into,
+)
 from .lp import (
     INFEASIBLE,
     OPTIMAL,
@@ -273,12 +280,7 @@ def rows_of(w: FloatArray, mask: BoolArray) -> FloatArray:
         if mask[i]:
             k += 1
     out = np.empty((k, n_q))
-    k = 0
-    for i in range(n_c):
-        if mask[i]:
-            for j in range(n_q):
-                out[k, j] = w[j, i]
-            k += 1
+    rows_into(w, mask, out)
     return out
 
 
