@@ -326,10 +326,12 @@ def _core(
         fw[o_cost + j] = c[j]
         if abs(c[j]) > cmax:
             cmax = abs(c[j])
+    rows_fixed = True  # equality rows only (every LP of the motion and closure cores): no logical can enter
     for i in range(m):
         fw[o_lo + (n + i)] = rl[i]
         fw[o_up + (n + i)] = ru[i]
         fw[o_cost + (n + i)] = 0.0
+        rows_fixed = rows_fixed and rl[i] == ru[i]
     if warm:  # the last basis; every nonbasic variable at its new bound (at its upper one if it was)
         for j in range(nt):
             st = iw[o_state + j]
@@ -440,7 +442,7 @@ def _core(
                 yi = fw[o_y + i]
                 for j in range(n):
                     fw[o_dj + j] -= A[i, j] * yi
-            for j in range(nt):
+            for j in range(n if rows_fixed else nt):  # a fixed logical's score is 0: it never enters
                 st = iw[o_state + j]
                 d = fw[o_dj + j] if j < n else fw[o_y + (j - n)]
                 sc = -d if st == _AT_LOWER else (d if st == _AT_UPPER else abs(d))
