@@ -192,7 +192,7 @@ def zero_force_column(w: FloatArray, nf: int) -> int:
     """The first column of a stack of wrench matrices ``w`` (B, n_q, n_c) whose force part (its first
     ``nf`` rows) is zero, as the flat index ``k * n_c + i`` of grasp k's column i (-1 if none): a
     zero normal, which the batch kernels refuse. One pass (numpy's ``any`` over an axis took
-    longer than the finite check of :func:`max_abs`).
+    several times as long).
 
     >>> w = np.ones((2, 3, 2)); w[1, :2, 1] = 0.0
     >>> interpreted(zero_force_column)(w, 2), zero_force_column_numpy(w, 2)

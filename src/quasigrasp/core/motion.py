@@ -530,9 +530,7 @@ def motion_one(w: FloatArray, g: FloatArray, b: FloatArray, r_factor: FloatArray
         stc, unique = uniqueness_cone_is_trivial(rows_of(w, positive), rows_of(w, zmask), tols[OPTIMALITY], ws)
         if stc != OPTIMAL:
             return NUMERICAL_TROUBLE
-    status = FIRST_ORDER_STABLE if unique else INDETERMINATE
-    for k in range(n_q):
-        x_out[k] = x[k]
+    status = FIRST_ORDER_STABLE if unique else INDETERMINATE  # x_out holds x: the LP's q_dot
     if not unique:
         found = False
         if not tie_break_lp:
