@@ -144,7 +144,7 @@ def analyze_table(table: Any, start: int, options: Options, watch: Watch | None 
                   ) -> tuple[list[ResultBlock], dict[int, dict], list[int]]:
     """The results of a chunk of Parquet rows (a pyarrow table of the grasp schema; record ``k``
     has index ``start + k``; ``watch``: see :func:`~quasigrasp.batch.records.analyze_columns`)."""
-    from ..files.parquet import columns_from_arrow, row_to_dict
+    from ..files.parquet import ragged_from_arrow, row_to_dict
 
     n = table.num_rows
     rows = list(range(start, start + n))
@@ -158,7 +158,7 @@ def analyze_table(table: Any, start: int, options: Options, watch: Watch | None 
         full = analyze_records(records, options.engine, options.sections, start=start,
                                max_contacts=options.max_contacts)
         return [], {r["index"]: r for r in full}, rows
-    groups, slow = columns_from_arrow(table, start)
+    ragged, slow = ragged_from_arrow(table, start)
     results: dict[int, dict] = {}
     objects = []
     for k in slow:
@@ -166,10 +166,10 @@ def analyze_table(table: Any, start: int, options: Options, watch: Watch | None 
             objects.append((start + k, grasp_from_dict(row_to_dict(table, k))))
         except Exception as exc:
             results[start + k] = error_result(start + k, exc)
-    groups, objects, refused = over_size(groups, objects, options.max_contacts)
+    _, objects, refused = over_size([], objects, options.max_contacts)
     for index, exc in refused:
         results[index] = error_result(index, exc)
-    blocks, more = analyze_columns(groups, objects, options.sections, options.max_contacts, watch)
+    blocks, more = analyze_columns([], objects, options.sections, options.max_contacts, watch, ragged)
     results.update(more)
     return blocks, results, rows
 

@@ -22,7 +22,7 @@ from .. import batch_kernels as bk
 from ..analysis import analyze
 from ..closure.size import COMPILED_UP_TO, check_contacts
 from ..files.batch_output import ResultBlock, merge_results
-from ..files.grasp_columns import ContactColumns, columns_from_records, finish_groups
+from ..files.grasp_columns import ContactColumns, RaggedColumns, columns_from_records, finish_groups
 from ..files.grasp_file import grasp_from_dict
 from ..grasp import Grasp
 from ..motion import predict_motion
@@ -127,13 +127,7 @@ def over_size(groups: list[ContactColumns], objects: list[tuple[int, Grasp]], ma
     errors: dict[int, GraspInputError | None] = {}
 
     def refusal(n_c: int) -> GraspInputError | None:
-        if n_c not in errors:
-            try:
-                check_contacts(n_c, max_contacts)
-                errors[n_c] = None
-            except GraspInputError as exc:
-                errors[n_c] = exc
-        return errors[n_c]
+        return _refusal(n_c, max_contacts, errors)
 
     refused: list[tuple[int, GraspInputError]] = []
     kept: list[ContactColumns] = []
@@ -153,6 +147,18 @@ def over_size(groups: list[ContactColumns], objects: list[tuple[int, Grasp]], ma
     return kept, fit, refused
 
 
+def _refusal(n_c: int, max_contacts: int | None, errors: dict[int, GraspInputError | None]) -> GraspInputError | None:
+    """The error of :func:`~quasigrasp.closure.size.check_contacts` for ``n_c`` contacts (None: fine),
+    remembered in ``errors``."""
+    if n_c not in errors:
+        try:
+            check_contacts(n_c, max_contacts)
+            errors[n_c] = None
+        except GraspInputError as exc:
+            errors[n_c] = exc
+    return errors[n_c]
+
+
 # ------------------------------------------------------------------------------ the columns
 def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Row-wise a x b (planar: the scalar a_x b_y - a_y b_x)."""
@@ -163,44 +169,63 @@ def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 
 def kernel_arrays(c: ContactColumns) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """``(W, g, b, L, S)`` of the grasps of ``c`` for the batch kernels, as
-    :meth:`~quasigrasp.grasp.Grasp.centered_arrays` gives them: W and g with moments about the
-    contacts' centroid, b = J_n theta_dot, L the length scale (the farthest contact or centre of
-    mass from the centroid; 1 when all coincide) and S the wrench shift, whose transpose maps a
-    twist about the centroid back to the reference point (the origin)."""
-    p, n = c.points, c.normals
-    nb, nc, d = p.shape
-    n_q = 3 if d == 2 else 6
-    u = n / np.sqrt(np.add.reduce(n * n, axis=2))[..., None]
-    center = p.sum(axis=1) / nc
-    rel = p - center[:, None, :]
-    far = np.add.reduce(rel * rel, axis=2).max(axis=1)
-    if c.external_wrench is None:
-        assert c.mass is not None and c.center_of_mass is not None and c.acceleration is not None
-        rc = c.center_of_mass - center
-        far = np.maximum(far, np.add.reduce(rc * rc, axis=1))
-        force = c.mass[:, None] * c.acceleration
-        moment = _cross(rc, force)
-    else:
-        force = c.external_wrench[:, :d]
-        moment = c.external_wrench[:, d:] - (_cross(center, force)[:, None] if d == 2 else _cross(center, force))
-        moment = moment.reshape(nb, -1)
+    """``(W, g, b, L, S)`` of the grasps of ``c`` for the batch kernels (:func:`ragged_kernel_arrays`,
+    stacked: W (B, n_q, n_c), g (B, n_q), b (B, n_c), L (B,), S (B, n_q, n_q))."""
+    r = c.ragged()
+    return stacked_kernel_arrays(r, ragged_kernel_arrays(r), np.arange(len(c)), c.n_c)
+
+
+def ragged_kernel_arrays(r: RaggedColumns) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """``(W columns, g, b, L, S)`` of the grasps of ``r`` for the batch kernels, as
+    :meth:`~quasigrasp.grasp.Grasp.centered_arrays` gives them: W (one row of n_q numbers per contact,
+    C x n_q) and g with moments about the contacts' centroid, b = J_n theta_dot (C,), L the length
+    scale (the farthest contact or centre of mass from the centroid; 1 when all coincide) and S the
+    wrench shift, whose transpose maps a twist about the centroid back to the reference point (the
+    origin). Vectorised over every grasp at once, whatever its number of contacts."""
+    p, n, d = r.points, r.normals, r.dim
+    nb, nc = len(r), r.n_c
+    n_q = r.n_q
+    u = n / np.sqrt(np.add.reduce(n * n, axis=1))[:, None]
+    total = np.zeros((nb, d))
+    for k in range(int(nc.max(initial=0))):  # contact after contact: the sums of Grasp.normalized, bit for bit
+        live = np.flatnonzero(nc > k) if nc.min(initial=0) <= k else slice(None)
+        total[live] += p[r.first[live] + k]
+    center = total / nc[:, None]
+    rel = p - center[r.contact_rows()]
+    far = np.maximum.reduceat(np.add.reduce(rel * rel, axis=1), r.first)
+    force = np.empty((nb, d))
+    moment = np.empty((nb, n_q - d))
+    grav = r.gravity
+    for rows, weight in ((np.flatnonzero(~grav), False), (np.flatnonzero(grav), True)):
+        if not rows.size:
+            continue
+        whole = rows.size == nb  # (one form: no copies)
+        at = slice(None) if whole else rows
+        c = center if whole else center[rows]
+        if weight:
+            rc = (r.center_of_mass if whole else r.center_of_mass[rows]) - c
+            far[at] = np.maximum(far[at], np.add.reduce(rc * rc, axis=1))
+            f = (r.mass if whole else r.mass[rows])[:, None] * (r.acceleration if whole else r.acceleration[rows])
+            m = _cross(rc, f)
+        else:
+            e = r.external_wrench if whole else r.external_wrench[rows]
+            f = e[:, :d]
+            m = e[:, d:] - (_cross(c, f)[:, None] if d == 2 else _cross(c, f))
+        force[at] = f
+        moment[at] = m.reshape(rows.size, -1)
     far = np.sqrt(far)
     length = np.where(far > 0.0, far, 1.0)
-    w = np.empty((nb, n_q, nc))
-    w[:, :d] = u.transpose(0, 2, 1)
-    if d == 2:
-        w[:, 2] = _cross(rel, u)
-    else:
-        w[:, 3:] = _cross(rel, u).transpose(0, 2, 1)
+    w = np.empty((p.shape[0], n_q))
+    w[:, :d] = u
+    w[:, d:] = _cross(rel, u).reshape(p.shape[0], -1)
     w += 0.0
-    g = np.concatenate([force, moment.reshape(nb, -1)], axis=1) + 0.0
-    if c.hand_velocity is None:
-        b = np.zeros((nb, nc))
+    g = np.concatenate([force, moment], axis=1) + 0.0
+    if r.hand_velocity is None:
+        b = np.zeros(p.shape[0])
     else:
-        hv = c.hand_velocity
-        b = np.add.reduce(u * hv, axis=2)
-        b = np.where(np.abs(b) <= DEFAULT_TOLERANCES.roundoff * np.sqrt(np.add.reduce(hv * hv, axis=2)), 0.0, b) + 0.0
+        hv = r.hand_velocity
+        b = np.add.reduce(u * hv, axis=1)
+        b = np.where(np.abs(b) <= DEFAULT_TOLERANCES.roundoff * np.sqrt(np.add.reduce(hv * hv, axis=1)), 0.0, b) + 0.0
     s = np.zeros((nb, n_q, n_q))
     s[:, np.arange(n_q), np.arange(n_q)] = 1.0
     if d == 2:
@@ -210,7 +235,16 @@ def kernel_arrays(c: ContactColumns) -> tuple[np.ndarray, np.ndarray, np.ndarray
         s[:, 3, 1], s[:, 3, 2] = cz, -cy
         s[:, 4, 0], s[:, 4, 2] = -cz, cx
         s[:, 5, 0], s[:, 5, 1] = cy, -cx
-    return np.ascontiguousarray(w), g, b, length, s
+    return w, g, b, length, s
+
+
+def stacked_kernel_arrays(r: RaggedColumns, arrays: tuple[np.ndarray, ...], rows: np.ndarray, n_c: int
+                          ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The kernel inputs ``(W, g, b, L, S)`` of the grasps ``rows`` of ``r`` (each of ``n_c`` contacts),
+    stacked from :func:`ragged_kernel_arrays`: W (B, n_q, n_c), b (B, n_c)."""
+    wc, g, b, length, s = arrays
+    at = r.first[rows][:, None] + np.arange(n_c)
+    return np.ascontiguousarray(wc[at].transpose(0, 2, 1)), g[rows], b[at], length[rows], s[rows]
 
 
 class _Stack:
@@ -226,6 +260,13 @@ class _Stack:
         self.index.append(c.index)
         self.grasp_of.append(c)
 
+    def add_ragged(self, r: RaggedColumns, arrays: tuple[np.ndarray, ...], rows: np.ndarray, n_c: int) -> None:
+        """The grasps ``rows`` of ``r`` (``n_c`` contacts each), from ``arrays``
+        (:func:`ragged_kernel_arrays` of ``r``)."""
+        self.parts.append(stacked_kernel_arrays(r, arrays, rows, n_c))
+        self.index.append(r.index[rows])
+        self.grasp_of.append(lambda k, rows=rows: grasp_from_dict(r.grasp_dict(int(rows[k]))))
+
     def add_grasps(self, items: list[tuple[int, Grasp]]) -> None:
         arrays = [g.centered_arrays() for _, g in items]
         w = np.stack([a[0] for a in arrays])
@@ -240,7 +281,9 @@ class _Stack:
     def grasp(self, k: int) -> Grasp:
         for part, idx in zip(self.grasp_of, self.index, strict=True):
             if k < len(idx):
-                return grasp_from_dict(part.grasp_dict(k)) if isinstance(part, ContactColumns) else part[k]
+                if isinstance(part, ContactColumns):
+                    return grasp_from_dict(part.grasp_dict(k))
+                return part[k] if isinstance(part, list) else part(k)
             k -= len(idx)
         raise IndexError(k)
 
@@ -273,18 +316,33 @@ class _Rows:
 
 def analyze_columns(groups: list[ContactColumns], objects: list[tuple[int, Grasp]],
                     sections: tuple[str, ...] = (), max_contacts: int | None = None,
-                    watch: Watch | None = None) -> tuple[list[ResultBlock], dict[int, dict]]:
-    """The ``--fast`` results of checked columns and of Grasp objects: blocks of arrays, one per
-    shape (or part of one), and dictionaries (index -> result) for the grasps the kernels could not
-    take, which got the full analysis (with ``max_contacts``; the callers take the grasps over it
-    out first, :func:`over_size`). ``watch``: told of each unit of work before it starts (:data:`Watch`)."""
+                    watch: Watch | None = None, ragged: Sequence[RaggedColumns] = ()
+                    ) -> tuple[list[ResultBlock], dict[int, dict]]:
+    """The ``--fast`` results of checked columns (``groups``, and ``ragged``: any numbers of
+    contacts) and of Grasp objects: blocks of arrays, one per shape (or part of one), and
+    dictionaries (index -> result) for the grasps the kernels could not take, which got the full
+    analysis (with ``max_contacts``; the callers take the grasps of ``groups`` and ``objects`` over it
+    out first, :func:`over_size`; those of ``ragged`` get their error here). ``watch``: told of each
+    unit of work before it starts (:data:`Watch`)."""
     stacks: dict[tuple[int, int], _Stack] = {}
     for c in finish_groups(groups):
         stacks.setdefault((c.n_q, c.n_c), _Stack()).add_columns(c)
+    out: dict[int, dict] = {}
+    refusals: dict[int, GraspInputError | None] = {}
+    for r in ragged:
+        arrays = ragged_kernel_arrays(r)
+        order = np.argsort(r.n_c, kind="stable")
+        sizes, counts = np.unique(r.n_c[order], return_counts=True)
+        for n_c, rows in zip(sizes.tolist(), np.split(order, np.cumsum(counts)[:-1]), strict=True):
+            exc = _refusal(n_c, max_contacts, refusals)
+            if exc is None:
+                stacks.setdefault((r.n_q, n_c), _Stack()).add_ragged(r, arrays, rows, n_c)
+            else:
+                for i in r.index[rows].tolist():
+                    out[i] = error_result(i, exc)
     by_shape: dict[tuple[int, int], list[tuple[int, Grasp]]] = {}
     for index, grasp in objects:
         by_shape.setdefault((grasp.n_q, grasp.n_c), []).append((index, grasp))
-    out: dict[int, dict] = {}
     blocks: list[ResultBlock] = []
     for key, items in by_shape.items():
         try:

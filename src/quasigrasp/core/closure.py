@@ -21,6 +21,7 @@ from numpy.typing import NDArray
 from ..tolerances import DEFAULT_TOLERANCES, EQUILIBRIUM, FEASIBILITY, NO_LENGTH, PINV_CUTOFF, POSITIVE, RANK
 from .jit import borrowed, interpreted, jit, prange
 from .linalg import (
+    full_rank_min_norm,
     lstsq_min_norm,
     null_space_basis,
     numerical_rank,
@@ -29,7 +30,23 @@ from .linalg import (
     transposed,
     wide_min_norm,
 )
-from .lp import INFEASIBLE, OPTIMAL, UNBOUNDED, lp_solve, lp_solve_new, warm_start, workspace
+from .lp import (
+    INFEASIBLE,
+    OPTIMAL,
+    UNBOUNDED,
+    WS_C,
+    WS_CL,
+    WS_CU,
+    WS_RL,
+    WS_X,
+    WS_Y,
+    WS_Z,
+    lp_solve,
+    lp_solve_new,
+    spare,
+    warm_start,
+    workspace,
+)
 from .scaling import scale_problem
 
 __all__ = [
@@ -38,6 +55,7 @@ __all__ = [
     "form_closure_batch",
     "form_closure_box",
     "form_closure_chunk",
+    "form_closure_of",
     "form_closure_record",
     "form_closure_rows",
     "form_closure_single",
@@ -57,6 +75,7 @@ __all__ = [
 
 FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]
+_EPS = float(np.finfo(np.float64).eps)
 
 #: above this many contacts the closure core works on the n_q x n_q factor R of ``W^T = Q R``
 #: (:func:`thin_qr`) for ranks, ``W^+`` and left null spaces, and poses the certificate LP with
@@ -144,6 +163,11 @@ def closure_rank_and_min_norm(w: FloatArray, g: FloatArray, rtol: float, cutoff:
     W is wide (n_q < n_c <= :data:`LARGE_N_C`, a grasp's usual shape), where both take the same."""
     n_q, n_c = w.shape
     if n_q < n_c <= LARGE_N_C:
+        # full rank proved without the SVD (the usual grasp): every singular value kept (the
+        # proof's bound is the larger of the rank's and the cut-off's), the same x
+        x = np.empty(n_c)
+        if full_rank_min_norm(w, g, max(rtol, cutoff if cutoff > 0.0 else _EPS * n_c), x):
+            return n_q, x
         vm = np.empty((n_q, n_q))
         sm = svd_rows(w, vm)
         return rank_of_singular_values(sm, rtol), wide_min_norm(w, g, cutoff, sm, vm)
@@ -248,6 +272,16 @@ def form_closure_box(w: FloatArray, tols: FloatArray, ws: tuple[Any, ...], suppo
     ``c_i >= r / (1 + r) = d`` and ``c_i <= 1`` exactly when v is in the box, and d grows
     with r; ``W 1 = 0`` (r unbounded) is d = 1.
     """
+    return form_closure_of(box_matrix(w), w, tols, ws, support, complete, always_solve, c_null, rank)
+
+
+@jit
+def form_closure_of(a: FloatArray, w: FloatArray, tols: FloatArray, ws: tuple[Any, ...], support: BoolArray,
+                    complete: bool, always_solve: bool, c_null: FloatArray, rank: int = -1
+                    ) -> tuple[int, bool, float, int]:
+    """:func:`form_closure_box` given ``a = [W, W 1]`` (:func:`box_matrix`): every LP it solves is
+    posed on ``a``, so the workspace ends with a basis of that shape (the caller's next LP on ``a``
+    can start from it, :func:`strong_force_one`)."""
     n_q, n_c = w.shape
     if rank < 0:
         rank = closure_rank(w, tols[RANK])
@@ -260,7 +294,6 @@ def form_closure_box(w: FloatArray, tols: FloatArray, ws: tuple[Any, ...], suppo
         if full_rank or always_solve:
             # The box LP first: d > 0 proves every contact squeezable (c_i >= d), and then its d is
             # the measure; otherwise the rounds find the support, starting from the box LP's basis.
-            a = box_matrix(w)
             st, d = box_measure_of(a, ws, c_null)
             if st != OPTIMAL:
                 return st, False, np.nan, rank
@@ -270,7 +303,7 @@ def form_closure_box(w: FloatArray, tols: FloatArray, ws: tuple[Any, ...], suppo
                 return OPTIMAL, full_rank, d, rank
             st = squeezable_rounds(a, tols[POSITIVE], ws, support, n_c + 1, True)
         else:  # rank-deficient: no form closure, only the support (no box LP)
-            st = squeezable_support(w, tols[POSITIVE], ws, support, n_c + 1)
+            st = squeezable_rounds(a, tols[POSITIVE], ws, support, n_c + 1, False)
         if st != OPTIMAL:
             for j in range(n_c):
                 c_null[j] = 0.0
@@ -287,7 +320,7 @@ def form_closure_box(w: FloatArray, tols: FloatArray, ws: tuple[Any, ...], suppo
         c_null[j] = 0.0
     if not full_rank and not always_solve:
         return OPTIMAL, False, 0.0, rank
-    st, d = box_measure(w, ws, c_null)
+    st, d = box_measure_of(a, ws, c_null)
     if st != OPTIMAL:
         return st, False, np.nan, rank
     return OPTIMAL, full_rank and d > tols[POSITIVE], d, rank
@@ -547,7 +580,7 @@ def strong_force_one(w: FloatArray, g: FloatArray, force_scale: float, tols: Flo
     form-closure measure of :func:`form_closure_box` (0 without form closure), which it decides
     first: the batch asks for both and gets them from one call.
 
-    ``c_row = -W^+ g`` (``W^+`` by SVD, numpy's ``pinv`` cut-off), normalised; ``support`` the
+    ``c_row = -W^+ g`` (:func:`closure_rank_and_min_norm`, numpy's ``pinv`` cut-off), normalised; ``support`` the
     squeezable contacts; ``c_null`` the optimum of the printed LP (37)
     ``max 1^T c_null  s.t.  W c_null = 0,  max(0, -F c_row) <= c_null <= 1``, which takes c_row
     in the grasp's units (``F`` the force scale; a large g_ext can make it infeasible: then
@@ -558,7 +591,8 @@ def strong_force_one(w: FloatArray, g: FloatArray, force_scale: float, tols: Flo
     for k in range(flags.size):
         flags[k] = False
     rank, x = closure_rank_and_min_norm(w, g, tols[RANK], tols[PINV_CUTOFF])
-    st, closed, d, _ = form_closure_box(w, tols, ws, support, True, False, c_null, rank)
+    a = box_matrix(w)
+    st, closed, d, _ = form_closure_of(a, w, tols, ws, support, True, False, c_null, rank)
     if st != OPTIMAL:
         return st, np.nan, np.nan
     d = d if closed else 0.0
@@ -577,15 +611,21 @@ def strong_force_one(w: FloatArray, g: FloatArray, force_scale: float, tols: Flo
         any_squeeze = any_squeeze or support[j]
         if c_row[j] < -tols[POSITIVE] and not support[j]:
             covered = False
-    c37 = np.full(n_c, -1.0)
-    lo = np.empty(n_c)
+    # (37) on a = [W, W 1] with the last column held at 0: the same LP, started from the basis the
+    # box LP or the rounds ended in (only costs and bounds change); its data in the workspace's spares
+    c37, lo, hi, z0 = spare(ws, WS_C), spare(ws, WS_CL), spare(ws, WS_CU), spare(ws, WS_RL)
+    x37, y37, z37 = spare(ws, WS_X), spare(ws, WS_Y), spare(ws, WS_Z)
     for j in range(n_c):
+        c37[j] = -1.0
         lo[j] = max(0.0, -force_scale * c_row[j])
-    hi = np.ones(n_c)
-    z0 = np.zeros(n_q)
-    y37 = np.empty(n_q)
-    z37 = np.empty(n_c)
-    st37 = lp_solve(c37, np.ascontiguousarray(w), z0, z0, lo, hi, c_null, y37, z37, ws)
+        hi[j] = 1.0
+    c37[n_c], lo[n_c], hi[n_c] = 0.0, 0.0, 0.0
+    for k in range(n_q):
+        z0[k] = 0.0
+    warm_start(ws)
+    st37 = lp_solve(c37, a, z0, z0, lo, hi, x37, y37, z37, ws)
+    for j in range(n_c):  # within the simplex's primal tolerance of its bounds: on them (NaN stays NaN)
+        c_null[j] = min(max(x37[j], lo[j]), hi[j]) if st37 == OPTIMAL else x37[j]
     if st37 == OPTIMAL:
         objective = 0.0
         for j in range(n_c):

@@ -29,11 +29,13 @@ from .jit import interpreted, jit
 
 __all__ = [
     "conditioning_class",
+    "full_rank_min_norm",
     "full_rank_proved",
     "gram_full_rank_proved",
     "interpreted",
     "least_distance",
     "least_norm_on_face",
+    "lower_factor",
     "lstsq_min_norm",
     "nnls",
     "null_space_basis",
@@ -91,36 +93,7 @@ def svd_rows(x: FloatArray, vt: FloatArray) -> FloatArray:
     [3.0, 4.0]
     """
     k, m = x.shape
-    if m > k:  # x = [L 0] H_1 .. H_k: L L^T = x x^T
-        work = x.copy()
-        for j in range(k):
-            norm = 0.0
-            for i in range(j, m):
-                norm += work[j, i] * work[j, i]
-            norm = np.sqrt(norm)
-            if norm == 0.0:
-                continue
-            alpha = -norm if work[j, j] >= 0.0 else norm
-            v = work[j, j:].copy()
-            v[0] -= alpha
-            vv = 0.0
-            for i in range(v.size):
-                vv += v[i] * v[i]
-            if vv == 0.0:
-                continue
-            for r in range(j, k):
-                f = 0.0
-                for i in range(v.size):
-                    f += work[r, j + i] * v[i]
-                f *= 2.0 / vv
-                for i in range(v.size):
-                    work[r, j + i] -= f * v[i]
-        y = np.zeros((k, k))
-        for r in range(k):
-            for i in range(r + 1):
-                y[r, i] = work[r, i]
-    else:
-        y = x.copy()
+    y = lower_factor(x) if m > k else x.copy()
     n = y.shape[1]
     for r in range(k):
         for i in range(k):
@@ -167,6 +140,95 @@ def svd_rows(x: FloatArray, vt: FloatArray) -> FloatArray:
         if not rotated:
             break
     return row_norms(y)
+
+
+@jit(inline=True)
+def lower_factor(x: FloatArray) -> FloatArray:
+    """The k x k lower-triangular L with ``L L^T = x x^T`` for a wide ``x`` (k x m, m > k), by
+    Householder reflections from the right: ``x = [L 0] H_1 .. H_k`` (:func:`svd_rows` starts
+    from it; its singular values are those of ``x``).
+
+    >>> x = np.array([[1.0, 0.0, 1.0], [0.0, 2.0, 0.0]])
+    >>> low = interpreted(lower_factor)(x)
+    >>> bool(np.allclose(low @ low.T, x @ x.T)), float(low[0, 1])
+    (True, 0.0)
+    """
+    k, m = x.shape
+    work = x.copy()
+    for j in range(k):
+        norm = 0.0
+        for i in range(j, m):
+            norm += work[j, i] * work[j, i]
+        norm = np.sqrt(norm)
+        if norm == 0.0:
+            continue
+        alpha = -norm if work[j, j] >= 0.0 else norm
+        v = work[j, j:].copy()
+        v[0] -= alpha
+        vv = 0.0
+        for i in range(v.size):
+            vv += v[i] * v[i]
+        if vv == 0.0:
+            continue
+        for r in range(j, k):
+            f = 0.0
+            for i in range(v.size):
+                f += work[r, j + i] * v[i]
+            f *= 2.0 / vv
+            for i in range(v.size):
+                work[r, j + i] -= f * v[i]
+    y = np.zeros((k, k))
+    for r in range(k):
+        for i in range(r + 1):
+            y[r, i] = work[r, i]
+    return y
+
+
+def full_rank_min_norm_unproved(w: FloatArray, g: FloatArray, rtol: float, x: FloatArray) -> bool:
+    """:func:`full_rank_min_norm` interpreted: never proved, so LAPACK's SVD decides (as
+    :func:`full_rank_proved_by_svd`)."""
+    return False
+
+
+@jit(library=full_rank_min_norm_unproved)
+def full_rank_min_norm(w: FloatArray, g: FloatArray, rtol: float, x: FloatArray) -> bool:
+    """Is the wide W (k x m, k < m) proved to have full row rank, every singular value above
+    ``rtol * sigma_max``, without an SVD? Then ``x = W^+ g`` and True.
+
+    W's singular values are those of its triangular factor L (:func:`lower_factor`,
+    ``W W^T = L L^T``), and :func:`proved_by_inverse` proves them above ``rtol * sigma_max`` from
+    L and its inverse (a k x k elimination, a fifth of the Jacobi sweeps' cost). Then nothing is
+    cut off and ``W^+ g = W^T (W W^T)^{-1} g = W^T L^{-T} L^{-1} g``: the sum of
+    :func:`wide_min_norm` over every singular value, as the SVD would give it. False means only
+    "not proved": the SVD then decides, so the rank never depends on this shortcut. Interpreted,
+    it is never proved (LAPACK's SVD is cheaper there than a Python elimination).
+    """
+    k, m = w.shape
+    low = lower_factor(w)
+    work = np.empty((k, 2 * k))
+    for i in range(k):
+        for j in range(k):
+            work[i, j] = low[i, j]
+    if not proved_by_inverse(work, k, rtol):
+        return False
+    u = np.empty(k)  # L^{-1} g
+    for i in range(k):
+        s = 0.0
+        for j in range(k):
+            s += work[i, k + j] * g[j]
+        u[i] = s
+    v = np.empty(k)  # L^{-T} u
+    for i in range(k):
+        s = 0.0
+        for j in range(k):
+            s += work[j, k + i] * u[j]
+        v[i] = s
+    for t in range(m):
+        s = 0.0
+        for i in range(k):
+            s += w[i, t] * v[i]
+        x[t] = s
+    return True
 
 
 @jit

@@ -28,7 +28,7 @@ there, without a Python object per number.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from itertools import chain
 from operator import itemgetter
@@ -37,7 +37,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["FAST_BOUND", "ContactColumns", "columns_from_records", "finish_groups"]
+__all__ = ["FAST_BOUND", "ContactColumns", "RaggedColumns", "columns_from_records", "finish_groups"]
 
 FloatArray = NDArray[np.float64]
 
@@ -121,6 +121,59 @@ class ContactColumns:
                 gravity["inertia"] = self.inertia[k].tolist()
             out["gravity"] = gravity
         return out
+
+    def ragged(self) -> RaggedColumns:
+        """The same grasps as :class:`RaggedColumns` (what the batch kernels' inputs are made from)."""
+        nb, n_c = len(self), self.n_c
+        gravity = self.external_wrench is None
+        n_q = self.n_q
+        zeros_r, zeros_rd = np.zeros(nb), np.zeros((nb, self.dim))
+        return RaggedColumns(
+            self.dim, self.index, np.full(nb, n_c, dtype=np.int64), np.arange(0, nb * n_c, n_c, dtype=np.int64),
+            self.points.reshape(nb * n_c, self.dim), self.normals.reshape(nb * n_c, self.dim),
+            None if self.hand_velocity is None else self.hand_velocity.reshape(nb * n_c, self.dim),
+            np.full(nb, gravity), np.zeros((nb, n_q)) if gravity else self.external_wrench,
+            zeros_r if self.mass is None else self.mass,
+            zeros_rd if self.center_of_mass is None else self.center_of_mass,
+            zeros_rd if self.acceleration is None else self.acceleration, self.grasp_dict)
+
+
+@dataclass
+class RaggedColumns:
+    """R checked contact-form grasps of one dimension and any numbers of contacts, as ragged arrays.
+
+    ``index`` (R,) the records' indices; grasp ``k`` has ``n_c[k]`` contacts, rows ``first[k]`` ..
+    ``first[k] + n_c[k] - 1`` of ``points`` and ``normals`` (C, dim) (normals as written) and of
+    ``hand_velocity`` (C, dim; zero where a grasp's hand is at rest; None: every hand at rest);
+    ``gravity`` (R,) says which grasps give their weight (``mass`` (R,), ``center_of_mass`` and
+    ``acceleration`` (R, dim)) and which an ``external_wrench`` (R, n_q) (the other form's entries
+    are zero). ``grasp_dict(k)``: grasp ``k`` in the grasp-file form, for ``grasp_from_dict``.
+    """
+
+    dim: int
+    index: NDArray[np.int64]
+    n_c: NDArray[np.int64]
+    first: NDArray[np.int64]
+    points: FloatArray
+    normals: FloatArray
+    hand_velocity: FloatArray | None
+    gravity: NDArray[np.bool_]
+    external_wrench: FloatArray
+    mass: FloatArray
+    center_of_mass: FloatArray
+    acceleration: FloatArray
+    grasp_dict: Callable[[int], dict[str, Any]] = field(repr=False)
+
+    def __len__(self) -> int:
+        return int(self.index.shape[0])
+
+    @property
+    def n_q(self) -> int:
+        return 3 if self.dim == 2 else 6
+
+    def contact_rows(self) -> NDArray[np.int64]:
+        """The grasp of each contact (C,)."""
+        return np.repeat(np.arange(len(self), dtype=np.int64), self.n_c)
 
 
 # ------------------------------------------------------------------------------ checks

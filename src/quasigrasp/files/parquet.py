@@ -22,8 +22,8 @@ besides the Parquet ones (``points: is required``, ``normals: expected 3 normals
 got 2``). Integer and float32 columns are read as float64; other types are refused by name.
 
 :func:`write_parquet` writes such a file from grasp dictionaries, :class:`~quasigrasp.grasp.Grasp`
-objects or arrays; :class:`ParquetSource` reads one a batch at a time; :func:`columns_from_arrow`
-turns a batch into :class:`~quasigrasp.files.grasp_columns.ContactColumns`. pyarrow is the
+objects or arrays; :class:`ParquetSource` reads one a batch at a time; :func:`ragged_from_arrow`
+turns a batch into :class:`~quasigrasp.files.grasp_columns.RaggedColumns` (one per dimension). pyarrow is the
 ``dataset`` extra: without it these raise :class:`MissingExtra`.
 """
 
@@ -37,11 +37,11 @@ import numpy as np
 
 from ..atomic import write_atomic
 from ..validation import GraspInputError
-from .grasp_columns import ContactColumns, columns_from_records, inertia_ok, normals_ok, numbers_ok
+from .grasp_columns import ContactColumns, RaggedColumns, columns_from_records, inertia_ok, normals_ok, numbers_ok
 from .json_input import _cannot_read
 
-__all__ = ["COLUMNS", "SCHEMA_TEXT", "MissingExtra", "ParquetSource", "columns_from_arrow", "grasp_schema",
-           "require_pyarrow", "row_to_dict", "table_from_records", "write_parquet"]
+__all__ = ["COLUMNS", "SCHEMA_TEXT", "MissingExtra", "ParquetSource", "grasp_schema",
+           "ragged_from_arrow", "require_pyarrow", "row_to_dict", "table_from_records", "write_parquet"]
 
 #: the grasp columns, in order
 COLUMNS = ("dimension", "points", "normals", "hand_velocity", "external_wrench", "mass", "center_of_mass",
@@ -423,10 +423,6 @@ class _Nested:
             np.zeros(len(self.valid))
         return self.valid & (self.n >= 1) & (bad == 0)
 
-    def gather(self, rows: np.ndarray, n_c: int, dim: int) -> np.ndarray:
-        idx = self.start[rows][:, None] + np.arange(n_c * dim)[None, :]
-        return self.values[idx].reshape(len(rows), n_c, dim)
-
 
 class _Flat:
     """A list<double> column as numpy."""
@@ -452,10 +448,22 @@ def _valid(arr: Any) -> np.ndarray:
     return arr.is_valid().to_numpy(zero_copy_only=False)
 
 
-def columns_from_arrow(table: Any, start: int = 0) -> tuple[list[ContactColumns], list[int]]:
+def _contact_numbers(col: _Nested, rows: np.ndarray, n: np.ndarray, dim: int) -> np.ndarray:
+    """The numbers of the contacts of ``rows`` (``n`` contacts each, ``dim`` numbers per contact: rows
+    checked by :meth:`_Nested.ok`), one contact per row (C, dim)."""
+    per = n * dim
+    total = int(per.sum())
+    skip = np.repeat(col.start[rows] - (np.cumsum(per) - per), per)
+    return col.values[skip + np.arange(total)].reshape(-1, dim)
+
+
+def ragged_from_arrow(table: Any, start: int = 0, grasp_dict: Any = None) -> tuple[list[RaggedColumns], list[int]]:
     """``(groups, slow)``: the rows of ``table`` (a pyarrow Table or RecordBatch of the grasp schema)
-    that are certainly valid as :class:`ContactColumns` (indices ``start + row``), and the rows that
-    are not, for :func:`row_to_dict` and ``grasp_from_dict``. Vectorised: no Python object per number."""
+    that are certainly valid, as :class:`~quasigrasp.files.grasp_columns.RaggedColumns` (one per
+    dimension, indices ``start + row``), and the rows that are not, for :func:`row_to_dict` and
+    ``grasp_from_dict`` (the checks of :mod:`~quasigrasp.files.grasp_columns`). Vectorised over the
+    whole table: no Python object per number, nothing per group of rows. A group's ``grasp_dict(k)``
+    is :func:`row_to_dict` of its row ``k``."""
     pa = require_pyarrow()
     if isinstance(table, pa.RecordBatch):
         table = pa.Table.from_batches([table])
@@ -496,45 +504,61 @@ def columns_from_arrow(table: Any, start: int = 0) -> tuple[list[ContactColumns]
     error_col = _column(table, "error")
     if error_col is not None and error_col.null_count < rows:
         ok &= ~_valid(error_col)
-    names_col = _column(table, "name")
-    names = names_col.to_pylist() if names_col is not None and names_col.null_count < rows else None
-    n_c = np.where(ok, pts.n if pts.valid.any() else 0, 0)
-    groups: list[ContactColumns] = []
+    if grasp_dict is None:
+        def grasp_dict(row: int) -> dict[str, Any]:
+            return row_to_dict(table, row)
+    groups: list[RaggedColumns] = []
     slow = np.flatnonzero(~ok).tolist()
-    okrows = np.flatnonzero(ok)
-    if okrows.size:
-        kind = np.where(has_ext, 0, np.where(has_inertia, 2, 1))[okrows]
-        keys = np.stack([dim[okrows], n_c[okrows], has_hv[okrows].astype(np.int64), kind], axis=1)
-        uniq, inverse = np.unique(keys, axis=0, return_inverse=True)
-        inverse = inverse.reshape(-1)
-        for gi, (d, n, h, kd) in enumerate(uniq.tolist()):
-            r = okrows[inverse == gi]
-            cols = ContactColumns(d, n, (r + start).astype(np.int64), pts.gather(r, n, d), nrm.gather(r, n, d),
-                                  hv.gather(r, n, d) if h else None,
-                                  names=None if names is None else [names[i] for i in r.tolist()])
-            good = numbers_ok(cols.points) & numbers_ok(cols.normals) & normals_ok(cols.normals)
-            if h:
-                assert cols.hand_velocity is not None
-                good &= numbers_ok(cols.hand_velocity)
-            if kd == 0:
-                cols.external_wrench = ext.gather(r, 3 if d == 2 else 6)
-                good &= numbers_ok(cols.external_wrench)
-            else:
-                cols.mass = np.ascontiguousarray(mass[r], dtype=np.float64)
-                cols.center_of_mass, cols.acceleration = com.gather(r, d), acc.gather(r, d)
-                good &= numbers_ok(cols.mass[:, None]) & (cols.mass > 0.0)
-                good &= numbers_ok(cols.center_of_mass) & numbers_ok(cols.acceleration)
-                if kd == 2:
-                    raw = inertia.gather(r, 1 if d == 2 else 9)
-                    cols.inertia = np.ascontiguousarray(raw[:, 0]) if d == 2 else raw.reshape(len(r), 3, 3)
-                    fine = numbers_ok(raw)
-                    good &= fine & inertia_ok(np.where(fine[:, None], raw, 1.0).reshape(cols.inertia.shape), d)
-            if not good.all():
-                slow.extend(r[~good].tolist())
-                if not good.any():
-                    continue
-                cols = cols.take(good)
-            groups.append(cols)
+    for d in (2, 3):
+        r = np.flatnonzero(ok & (dim == d))
+        if not r.size:
+            continue
+        n_q = 3 if d == 2 else 6
+        n = pts.n[r]
+        p, nv = _contact_numbers(pts, r, n, d), _contact_numbers(nrm, r, n, d)
+        good_c = numbers_ok(p) & numbers_ok(nv) & normals_ok(nv[:, None, :])
+        moving = has_hv[r]
+        h = None
+        if moving.any():
+            h = np.zeros_like(p)
+            on = np.repeat(moving, n)
+            h[on] = _contact_numbers(hv, r[moving], n[moving], d)
+            good_c &= numbers_ok(h)
+        first = np.cumsum(n) - n
+        good = np.logical_and.reduceat(good_c, first)
+        weight = ~has_ext[r]
+        wrench = np.zeros((r.size, n_q))
+        m, cm, ac = np.zeros(r.size), np.zeros((r.size, d)), np.zeros((r.size, d))
+        e = np.flatnonzero(~weight)
+        if e.size:
+            wrench[e] = ext.gather(r[e], n_q)
+            good[e] &= numbers_ok(wrench[e])
+        gi = np.flatnonzero(weight)
+        if gi.size:
+            rg = r[gi]
+            m[gi] = mass[rg]
+            cm[gi], ac[gi] = com.gather(rg, d), acc.gather(rg, d)
+            good[gi] &= numbers_ok(m[gi][:, None]) & (m[gi] > 0.0) & numbers_ok(cm[gi]) & numbers_ok(ac[gi])
+            ii = gi[has_inertia[rg]]
+            if ii.size:
+                raw = inertia.gather(r[ii], 1 if d == 2 else 9)
+                fine = numbers_ok(raw)
+                shaped = np.where(fine[:, None], raw, 1.0)
+                good[ii] &= fine & inertia_ok(shaped[:, 0] if d == 2 else shaped.reshape(-1, 3, 3), d)
+        if not good.all():
+            slow.extend(r[~good].tolist())
+            keep = np.repeat(good, n)
+            p, nv, h = p[keep], nv[keep], None if h is None else h[keep]
+            r, n, weight, wrench, m, cm, ac = r[good], n[good], weight[good], wrench[good], m[good], cm[good], ac[good]
+            if not r.size:
+                continue
+            first = np.cumsum(n) - n
+
+        def row_dict(k: int, r: np.ndarray = r) -> dict[str, Any]:
+            return grasp_dict(int(r[k]))
+
+        groups.append(RaggedColumns(d, (r + start).astype(np.int64), n.astype(np.int64), first.astype(np.int64), p,
+                                    nv, h, weight, wrench, m, cm, ac, row_dict))
     slow.sort()
     return groups, slow
 
