@@ -21,6 +21,8 @@ import numpy as np
 from .. import batch_kernels as bk
 from ..analysis import analyze
 from ..closure.size import COMPILED_UP_TO, check_contacts
+from ..core.jit import HAVE_NUMBA, interpreted
+from ..core.scaling import contact_arrays_into
 from ..files.batch_output import ResultBlock, merge_results
 from ..files.grasp_columns import ContactColumns, RaggedColumns, columns_from_records, finish_groups
 from ..files.grasp_file import grasp_from_dict
@@ -29,7 +31,8 @@ from ..motion import predict_motion
 from ..tolerances import DEFAULT_TOLERANCES
 from ..validation import GraspInputError
 
-__all__ = ["analyze_columns", "analyze_records", "analyze_records_fast", "error_result", "kernel_arrays", "over_size"]
+__all__ = ["analyze_columns", "analyze_records", "analyze_records_fast", "error_result", "kernel_arrays",
+           "kernel_stacks", "over_size"]
 
 #: the sections the compiled kernels answer (``--fast``)
 FAST_SECTIONS = ("form_closure", "strong_force_closure", "closure", "motion")
@@ -160,72 +163,39 @@ def _refusal(n_c: int, max_contacts: int | None, errors: dict[int, GraspInputErr
 
 
 # ------------------------------------------------------------------------------ the columns
-def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Row-wise a x b (planar: the scalar a_x b_y - a_y b_x)."""
-    if a.shape[-1] == 2:
-        return a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
-    return np.stack([a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1], a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2],
-                     a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]], axis=-1)
-
-
 def kernel_arrays(c: ContactColumns) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """``(W, g, b, L, S)`` of the grasps of ``c`` for the batch kernels (:func:`ragged_kernel_arrays`,
-    stacked: W (B, n_q, n_c), g (B, n_q), b (B, n_c), L (B,), S (B, n_q, n_q))."""
-    r = c.ragged()
-    return stacked_kernel_arrays(r, ragged_kernel_arrays(r), np.arange(len(c)), c.n_c)
+    """``(W, g, b, L, S)`` of the grasps of ``c`` for the batch kernels (:func:`kernel_stacks` of its
+    one shape: W (B, n_q, n_c), g (B, n_q), b (B, n_c), L (B,), S (B, n_q, n_q))."""
+    ((_, _, arrays),) = kernel_stacks(c.ragged())
+    return arrays
 
 
-def ragged_kernel_arrays(r: RaggedColumns) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """``(W columns, g, b, L, S)`` of the grasps of ``r`` for the batch kernels, as
-    :meth:`~quasigrasp.grasp.Grasp.centered_arrays` gives them: W (one row of n_q numbers per contact,
-    C x n_q) and g with moments about the contacts' centroid, b = J_n theta_dot (C,), L the length
-    scale (the farthest contact or centre of mass from the centroid; 1 when all coincide) and S the
-    wrench shift, whose transpose maps a twist about the centroid back to the reference point (the
-    origin). Vectorised over every grasp at once, whatever its number of contacts."""
-    p, n, d = r.points, r.normals, r.dim
-    nb, nc = len(r), r.n_c
-    n_q = r.n_q
-    u = n / np.sqrt(np.add.reduce(n * n, axis=1))[:, None]
-    total = np.zeros((nb, d))
-    for k in range(int(nc.max(initial=0))):  # contact after contact: the sums of Grasp.normalized, bit for bit
-        live = np.flatnonzero(nc > k) if nc.min(initial=0) <= k else slice(None)
-        total[live] += p[r.first[live] + k]
-    center = total / nc[:, None]
-    rel = p - center[r.contact_rows()]
-    far = np.maximum.reduceat(np.add.reduce(rel * rel, axis=1), r.first)
-    force = np.empty((nb, d))
-    moment = np.empty((nb, n_q - d))
-    grav = r.gravity
-    for rows, weight in ((np.flatnonzero(~grav), False), (np.flatnonzero(grav), True)):
-        if not rows.size:
-            continue
-        whole = rows.size == nb  # (one form: no copies)
-        at = slice(None) if whole else rows
-        c = center if whole else center[rows]
-        if weight:
-            rc = (r.center_of_mass if whole else r.center_of_mass[rows]) - c
-            far[at] = np.maximum(far[at], np.add.reduce(rc * rc, axis=1))
-            f = (r.mass if whole else r.mass[rows])[:, None] * (r.acceleration if whole else r.acceleration[rows])
-            m = _cross(rc, f)
-        else:
-            e = r.external_wrench if whole else r.external_wrench[rows]
-            f = e[:, :d]
-            m = e[:, d:] - (_cross(c, f)[:, None] if d == 2 else _cross(c, f))
-        force[at] = f
-        moment[at] = m.reshape(rows.size, -1)
-    far = np.sqrt(far)
-    length = np.where(far > 0.0, far, 1.0)
-    w = np.empty((p.shape[0], n_q))
-    w[:, :d] = u
-    w[:, d:] = _cross(rel, u).reshape(p.shape[0], -1)
-    w += 0.0
-    g = np.concatenate([force, moment], axis=1) + 0.0
-    if r.hand_velocity is None:
-        b = np.zeros(p.shape[0])
-    else:
-        hv = r.hand_velocity
-        b = np.add.reduce(u * hv, axis=1)
-        b = np.where(np.abs(b) <= DEFAULT_TOLERANCES.roundoff * np.sqrt(np.add.reduce(hv * hv, axis=1)), 0.0, b) + 0.0
+def kernel_stacks(r: RaggedColumns) -> list[tuple[int, np.ndarray, tuple[np.ndarray, ...]]]:
+    """The kernel inputs of the grasps of ``r``, one stack per number of contacts:
+    ``(n_c, rows, (W, g, b, L, S))`` with ``rows`` the grasps' positions in ``r`` (in order), W
+    (B, n_q, n_c), g (B, n_q), b (B, n_c), L (B,) and S (B, n_q, n_q), as
+    :meth:`~quasigrasp.grasp.Grasp.centered_arrays` gives them: W and g with moments about the
+    contacts' centroid, b = J_n theta_dot, L the length scale and S the wrench shift, whose
+    transpose maps a twist about the centroid back to the reference point (the origin). Made by
+    :func:`quasigrasp.core.scaling.contact_arrays_into` (compiled where numba is), straight into
+    the stacks."""
+    nb, d, n_q = len(r), r.dim, r.n_q
+    if nb == 0:
+        return []
+    order = np.argsort(r.n_c, kind="stable")
+    sizes = r.n_c[order]
+    per = sizes * n_q
+    w_at = np.cumsum(per) - per
+    w = np.empty(int(per.sum()))
+    b = np.empty(int(sizes.sum()))
+    g, length, center = np.empty((nb, n_q)), np.empty(nb), np.empty((nb, d))
+    f = contact_arrays_into if HAVE_NUMBA else interpreted(contact_arrays_into)
+    c = np.ascontiguousarray
+    hand = np.zeros((0, d)) if r.hand_velocity is None else c(r.hand_velocity, dtype=np.float64)
+    f(c(r.points, dtype=np.float64), c(r.normals, dtype=np.float64), hand, c(r.first, dtype=np.int64),
+      c(r.n_c, dtype=np.int64), c(r.gravity, dtype=np.bool_), c(r.external_wrench, dtype=np.float64),
+      c(r.mass, dtype=np.float64), c(r.center_of_mass, dtype=np.float64), c(r.acceleration, dtype=np.float64),
+      order.astype(np.int64), w_at.astype(np.int64), DEFAULT_TOLERANCES.roundoff, w, b, g, length, center)
     s = np.zeros((nb, n_q, n_q))
     s[:, np.arange(n_q), np.arange(n_q)] = 1.0
     if d == 2:
@@ -235,16 +205,15 @@ def ragged_kernel_arrays(r: RaggedColumns) -> tuple[np.ndarray, np.ndarray, np.n
         s[:, 3, 1], s[:, 3, 2] = cz, -cy
         s[:, 4, 0], s[:, 4, 2] = -cz, cx
         s[:, 5, 0], s[:, 5, 1] = cy, -cx
-    return w, g, b, length, s
-
-
-def stacked_kernel_arrays(r: RaggedColumns, arrays: tuple[np.ndarray, ...], rows: np.ndarray, n_c: int
-                          ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """The kernel inputs ``(W, g, b, L, S)`` of the grasps ``rows`` of ``r`` (each of ``n_c`` contacts),
-    stacked from :func:`ragged_kernel_arrays`: W (B, n_q, n_c), b (B, n_c)."""
-    wc, g, b, length, s = arrays
-    at = r.first[rows][:, None] + np.arange(n_c)
-    return np.ascontiguousarray(wc[at].transpose(0, 2, 1)), g[rows], b[at], length[rows], s[rows]
+    values, counts = np.unique(sizes, return_counts=True)
+    out = []
+    at = at_w = at_b = 0
+    for n_c, count in zip(values.tolist(), counts.tolist(), strict=True):
+        end = at + count
+        out.append((n_c, order[at:end], (w[at_w:at_w + count * n_q * n_c].reshape(count, n_q, n_c), g[at:end],
+                                          b[at_b:at_b + count * n_c].reshape(count, n_c), length[at:end], s[at:end])))
+        at, at_w, at_b = end, at_w + count * n_q * n_c, at_b + count * n_c
+    return out
 
 
 class _Stack:
@@ -260,10 +229,9 @@ class _Stack:
         self.index.append(c.index)
         self.grasp_of.append(c)
 
-    def add_ragged(self, r: RaggedColumns, arrays: tuple[np.ndarray, ...], rows: np.ndarray, n_c: int) -> None:
-        """The grasps ``rows`` of ``r`` (``n_c`` contacts each), from ``arrays``
-        (:func:`ragged_kernel_arrays` of ``r``)."""
-        self.parts.append(stacked_kernel_arrays(r, arrays, rows, n_c))
+    def add_ragged(self, r: RaggedColumns, rows: np.ndarray, arrays: tuple[np.ndarray, ...]) -> None:
+        """The grasps ``rows`` of ``r``, their kernel inputs ``arrays`` (a stack of :func:`kernel_stacks`)."""
+        self.parts.append(arrays)
         self.index.append(r.index[rows])
         self.grasp_of.append(lambda k, rows=rows: grasp_from_dict(r.grasp_dict(int(rows[k]))))
 
@@ -330,13 +298,10 @@ def analyze_columns(groups: list[ContactColumns], objects: list[tuple[int, Grasp
     out: dict[int, dict] = {}
     refusals: dict[int, GraspInputError | None] = {}
     for r in ragged:
-        arrays = ragged_kernel_arrays(r)
-        order = np.argsort(r.n_c, kind="stable")
-        sizes, counts = np.unique(r.n_c[order], return_counts=True)
-        for n_c, rows in zip(sizes.tolist(), np.split(order, np.cumsum(counts)[:-1]), strict=True):
+        for n_c, rows, arrays in kernel_stacks(r):
             exc = _refusal(n_c, max_contacts, refusals)
             if exc is None:
-                stacks.setdefault((r.n_q, n_c), _Stack()).add_ragged(r, arrays, rows, n_c)
+                stacks.setdefault((r.n_q, n_c), _Stack()).add_ragged(r, rows, arrays)
             else:
                 for i in r.index[rows].tolist():
                     out[i] = error_result(i, exc)

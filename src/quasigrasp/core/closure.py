@@ -34,16 +34,9 @@ from .lp import (
     INFEASIBLE,
     OPTIMAL,
     UNBOUNDED,
-    WS_C,
-    WS_CL,
-    WS_CU,
-    WS_RL,
-    WS_X,
-    WS_Y,
-    WS_Z,
+    lp_buffers,
     lp_solve,
     lp_solve_new,
-    spare,
     warm_start,
     workspace,
 )
@@ -217,14 +210,12 @@ def squeezable_rounds(a: FloatArray, tol_pos: float, ws: tuple[Any, ...], suppor
     n_c = nv - 1
     for j in range(n_c):
         support[j] = False
-    zero = np.zeros(n_q)
-    lo = np.zeros(nv)
-    hi = np.ones(nv)
+    cost, zero, _, lo, hi, x, y, z = lp_buffers(ws, n_q, nv)
+    for k in range(n_q):
+        zero[k] = 0.0
+    for j in range(nv):
+        cost[j], lo[j], hi[j] = 0.0, 0.0, 1.0
     hi[n_c] = 0.0
-    cost = np.zeros(nv)
-    x = np.empty(nv)
-    y = np.empty(n_q)
-    z = np.empty(nv)
     for _ in range(min(max_rounds, n_c + 1)):
         remaining = 0
         for j in range(n_c):
@@ -361,15 +352,12 @@ def box_measure_of(a: FloatArray, ws: tuple[Any, ...], c_null: FloatArray) -> tu
     W v + (W 1) r = 0,  0 <= v <= 1,  r >= 0``, ``d = r / (1 + r)``."""
     n_q, nv = a.shape
     n_c = nv - 1
-    zero = np.zeros(n_q)
-    cost = np.zeros(nv)
-    cost[n_c] = -1.0
-    cl = np.zeros(nv)
-    cu = np.ones(nv)
-    cu[n_c] = np.inf
-    x = np.empty(nv)
-    y = np.empty(n_q)
-    z = np.empty(nv)
+    cost, zero, _, cl, cu, x, y, z = lp_buffers(ws, n_q, nv)
+    for k in range(n_q):
+        zero[k] = 0.0
+    for j in range(nv):
+        cost[j], cl[j], cu[j] = 0.0, 0.0, 1.0
+    cost[n_c], cu[n_c] = -1.0, np.inf
     st = lp_solve(cost, a, zero, zero, cl, cu, x, y, z, ws)
     if st == UNBOUNDED:
         d = 1.0
@@ -612,9 +600,9 @@ def strong_force_one(w: FloatArray, g: FloatArray, force_scale: float, tols: Flo
         if c_row[j] < -tols[POSITIVE] and not support[j]:
             covered = False
     # (37) on a = [W, W 1] with the last column held at 0: the same LP, started from the basis the
-    # box LP or the rounds ended in (only costs and bounds change); its data in the workspace's spares
-    c37, lo, hi, z0 = spare(ws, WS_C), spare(ws, WS_CL), spare(ws, WS_CU), spare(ws, WS_RL)
-    x37, y37, z37 = spare(ws, WS_X), spare(ws, WS_Y), spare(ws, WS_Z)
+    # box LP or the rounds ended in (only costs and bounds change); its data in the workspace's spares,
+    # free again: form_closure_of is done with them
+    c37, z0, _, lo, hi, x37, y37, z37 = lp_buffers(ws, n_q, n_c + 1)
     for j in range(n_c):
         c37[j] = -1.0
         lo[j] = max(0.0, -force_scale * c_row[j])

@@ -155,6 +155,7 @@ def lower_factor(x: FloatArray) -> FloatArray:
     """
     k, m = x.shape
     work = x.copy()
+    v = np.empty(m)  # the reflection's vector (its first m - j entries at column j)
     for j in range(k):
         norm = 0.0
         for i in range(j, m):
@@ -163,19 +164,21 @@ def lower_factor(x: FloatArray) -> FloatArray:
         if norm == 0.0:
             continue
         alpha = -norm if work[j, j] >= 0.0 else norm
-        v = work[j, j:].copy()
+        size = m - j
+        for i in range(size):
+            v[i] = work[j, j + i]
         v[0] -= alpha
         vv = 0.0
-        for i in range(v.size):
+        for i in range(size):
             vv += v[i] * v[i]
         if vv == 0.0:
             continue
         for r in range(j, k):
             f = 0.0
-            for i in range(v.size):
+            for i in range(size):
                 f += work[r, j + i] * v[i]
             f *= 2.0 / vv
-            for i in range(v.size):
+            for i in range(size):
                 work[r, j + i] -= f * v[i]
     y = np.zeros((k, k))
     for r in range(k):

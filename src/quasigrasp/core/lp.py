@@ -55,6 +55,7 @@ __all__ = [
     "WS_Y",
     "WS_Z",
     "interpreted",
+    "lp_buffers",
     "lp_solve",
     "lp_solve_highs",
     "lp_solve_new",
@@ -92,6 +93,21 @@ def spare(ws: tuple[Any, ...], k: int) -> np.ndarray:
     nt = iw[0] + iw[1]
     o = simplex_floats(iw[0], iw[1]) + k * nt
     return fw[o: o + nt]
+
+
+@jit(inline=True)
+def lp_buffers(ws: tuple[Any, ...], m: int, n: int) -> tuple[np.ndarray, ...]:
+    """``(c, rl, ru, cl, cu, x, y, z)`` for an LP of ``m`` rows and ``n`` columns: the spare buffers
+    of ``ws`` (:func:`spare`) when the LP fits it, else new arrays. For a core function that
+    solves its LPs in the caller's workspace without allocating; it must not call another user of
+    the spares while it still needs them."""
+    iw = ws[0]
+    if m <= iw[0] and n <= iw[1]:
+        return (spare(ws, WS_C), spare(ws, WS_RL), spare(ws, WS_RU), spare(ws, WS_CL), spare(ws, WS_CU),
+                spare(ws, WS_X), spare(ws, WS_Y), spare(ws, WS_Z))
+    t = m + n
+    return (np.empty(t), np.empty(t), np.empty(t), np.empty(t), np.empty(t), np.empty(t), np.empty(t),
+            np.empty(t))
 
 
 def lp_solve_highs(c: np.ndarray, A: np.ndarray, rl: np.ndarray, ru: np.ndarray, cl: np.ndarray, cu: np.ndarray,

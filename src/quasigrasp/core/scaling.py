@@ -35,6 +35,7 @@ from ..tolerances import DEFAULT_TOLERANCES
 from .jit import interpreted, jit
 
 __all__ = [
+    "contact_arrays_into",
     "drop_roundoff_into",
     "interpreted",
     "normalize_contacts",
@@ -174,6 +175,114 @@ def twist_to_physical(twist_map: FloatArray, scale: float, x: FloatArray, rtol: 
         out[i] = scale * out[i] + 0.0
 
 
+@jit
+def contact_arrays_into(points: FloatArray, normals: FloatArray, hand: FloatArray, first: NDArray[np.int64],
+                        n_c: NDArray[np.int64], gravity: NDArray[np.bool_], wrench: FloatArray, mass: FloatArray,
+                        com: FloatArray, acc: FloatArray, order: NDArray[np.int64], w_at: NDArray[np.int64],
+                        roundoff: float, w_out: FloatArray, b_out: FloatArray, g_out: FloatArray,
+                        length_out: FloatArray, center_out: FloatArray) -> None:
+    """The batch kernels' inputs of many contact-form grasps of one dimension, with moments about
+    each grasp's contacts' centroid (as :meth:`quasigrasp.grasp.Grasp.centered_arrays`): W_n (eq 2,
+    column j ``(u_j, (p_j - c) x u_j)``, ``u_j`` the unit normal), g_ext (the given wrench with its
+    moment taken about c, or the weight ``m a`` at the centre of mass), ``J_n theta_dot``
+    (``u_j . v_j``, 0 within ``roundoff`` of ``|v_j|``) and the length scale L (the farthest contact
+    or centre of mass from c; 1 when all coincide), without -0.0.
+
+    Grasp ``k`` has contacts ``first[k] .. first[k] + n_c[k] - 1`` (rows of ``points``,
+    ``normals`` and ``hand``, the hand's velocities; ``hand`` with no rows: every hand at rest),
+    its weight (``mass[k]``, ``com[k]``, ``acc[k]``) when ``gravity[k]``, else ``wrench[k]``.
+    The grasps are taken in ``order``: the t-th, k = order[t], writes its W row by row (n_q x
+    n_c) at ``w_out[w_at[t]:]``, its b after those of the grasps before it in ``b_out``, and
+    row t of ``g_out``, ``length_out`` and ``center_out``. The sums run contact after contact:
+    the numbers of the vectorised construction of a Grasp, bit for bit.
+
+    >>> one = np.array([0], dtype=np.int64)
+    >>> w, b, g, length, c = np.empty(6), np.empty(2), np.empty((1, 3)), np.empty(1), np.empty((1, 2))
+    >>> interpreted(contact_arrays_into)(np.array([[0.0, 0.0], [2.0, 0.0]]), np.array([[0.0, 1.0], [0.0, 2.0]]),
+    ...     np.zeros((0, 2)), one, np.array([2]), np.array([False]), np.array([[0.0, -1.0, 0.0]]), np.zeros(1),
+    ...     np.zeros((1, 2)), np.zeros((1, 2)), one, one, 1e-12, w, b, g, length, c)
+    >>> w.reshape(3, 2).tolist(), g.tolist(), length.tolist(), c.tolist()
+    ([[0.0, 0.0], [1.0, 1.0], [-1.0, 1.0]], [[0.0, -1.0, 1.0]], [1.0], [[1.0, 0.0]])
+    """
+    d = points.shape[1]
+    moving = hand.shape[0] > 0
+    rel = np.empty(3)
+    u = np.empty(3)
+    c = np.empty(3)
+    f = np.empty(3)
+    b_pos = 0
+    for t in range(order.size):
+        k = order[t]
+        n = n_c[k]
+        at = first[k]
+        for x in range(d):
+            s = 0.0
+            for j in range(n):
+                s += points[at + j, x]
+            c[x] = s
+        for x in range(d):
+            c[x] = c[x] / n
+            center_out[t, x] = c[x]
+        far = 0.0
+        base = w_at[t]
+        for j in range(n):
+            q = at + j
+            nn = 0.0
+            rr = 0.0
+            for x in range(d):
+                nn += normals[q, x] * normals[q, x]
+                rel[x] = points[q, x] - c[x]
+                rr += rel[x] * rel[x]
+            far = max(far, rr)
+            root = np.sqrt(nn)
+            for x in range(d):
+                u[x] = normals[q, x] / root
+                w_out[base + x * n + j] = u[x] + 0.0
+            if d == 2:
+                w_out[base + 2 * n + j] = (rel[0] * u[1] - rel[1] * u[0]) + 0.0
+            else:
+                w_out[base + 3 * n + j] = (rel[1] * u[2] - rel[2] * u[1]) + 0.0
+                w_out[base + 4 * n + j] = (rel[2] * u[0] - rel[0] * u[2]) + 0.0
+                w_out[base + 5 * n + j] = (rel[0] * u[1] - rel[1] * u[0]) + 0.0
+            bj = 0.0
+            if moving:
+                hh = 0.0
+                for x in range(d):
+                    bj += u[x] * hand[q, x]
+                    hh += hand[q, x] * hand[q, x]
+                if abs(bj) <= roundoff * np.sqrt(hh):
+                    bj = 0.0
+            b_out[b_pos + j] = bj + 0.0
+        b_pos += n
+        if gravity[k]:
+            rr = 0.0
+            for x in range(d):
+                rel[x] = com[k, x] - c[x]
+                rr += rel[x] * rel[x]
+                f[x] = mass[k] * acc[k, x]
+            far = max(far, rr)
+            if d == 2:
+                m0 = rel[0] * f[1] - rel[1] * f[0]
+                g_out[t, 2] = m0 + 0.0
+            else:
+                g_out[t, 3] = (rel[1] * f[2] - rel[2] * f[1]) + 0.0
+                g_out[t, 4] = (rel[2] * f[0] - rel[0] * f[2]) + 0.0
+                g_out[t, 5] = (rel[0] * f[1] - rel[1] * f[0]) + 0.0
+        else:
+            for x in range(d):
+                f[x] = wrench[k, x]
+            if d == 2:
+                g_out[t, 2] = (wrench[k, 2] - (c[0] * f[1] - c[1] * f[0])) + 0.0
+            else:
+                g_out[t, 3] = (wrench[k, 3] - (c[1] * f[2] - c[2] * f[1])) + 0.0
+                g_out[t, 4] = (wrench[k, 4] - (c[2] * f[0] - c[0] * f[2])) + 0.0
+                g_out[t, 5] = (wrench[k, 5] - (c[0] * f[1] - c[1] * f[0])) + 0.0
+        for x in range(d):
+            g_out[t, x] = f[x] + 0.0
+        far = np.sqrt(far)
+        length_out[t] = far if far > 0.0 else 1.0
+
+
 def warm_up() -> None:
     """Compile (or load) the normalisations on tiny grasps: by contact points, in matrix form (as
     :meth:`quasigrasp.grasp.Grasp.normalized` calls them) and for a batch."""
@@ -187,3 +296,11 @@ def warm_up() -> None:
                   np.empty(3), np.empty(3))
     scale_batch(w, np.zeros((nb, 3)), np.zeros((nb, 3)), np.zeros(nb), DEFAULT_TOLERANCES.no_length, np.empty_like(w),
                 np.empty((nb, 3)), np.empty((nb, 3)), np.empty(nb), np.empty(nb), np.empty(nb), np.empty((nb, 3)))
+    one = np.zeros(1, dtype=np.int64)
+    for d in (2, 3):  # the batch's kernel inputs: hands at rest and moving, planar and spatial
+        n_q = 3 if d == 2 else 6
+        for hand in (np.zeros((0, d)), np.zeros((1, d))):
+            contact_arrays_into(np.zeros((1, d)), np.ones((1, d)), hand, one, np.ones(1, dtype=np.int64),
+                                np.zeros(1, dtype=np.bool_), np.zeros((1, n_q)), np.zeros(1), np.zeros((1, d)),
+                                np.zeros((1, d)), one, one, DEFAULT_TOLERANCES.roundoff, np.empty(n_q), np.empty(1),
+                                np.empty((1, n_q)), np.empty(1), np.empty((1, d)))

@@ -39,8 +39,8 @@ try:
 except ImportError:  # pragma: no cover - exercised with the extra hidden
     _orjson = None
 
-__all__ = ["RESULT_COLUMNS_TEXT", "JsonLinesOutput", "ParquetOutput", "ResultBlock", "StreamOutput", "dumps_results",
-           "encode_results", "merge_results", "open_output", "result_schema", "results_table"]
+__all__ = ["RESULT_COLUMNS_TEXT", "JsonLinesOutput", "ParquetOutput", "ResultBlock", "StreamOutput", "blocks_table",
+           "dumps_results", "encode_results", "merge_results", "open_output", "result_schema", "results_table"]
 
 RESULT_COLUMNS_TEXT = """\
 quasigrasp batch: Parquet output, one row per record of INPUT, in order
@@ -133,7 +133,7 @@ class ResultBlock:
     ``status_names``), ``q_dot`` (B, n_q), ``forces`` and ``maintained`` (B, n_c), which count where
     the status is first_order_stable (0) or indeterminate (1). ``sections``: the result keys kept
     (all when empty). :meth:`to_dicts` gives the results of :func:`quasigrasp.batch.analyze_records_fast`,
-    :meth:`to_table` the Parquet columns, without a Python object per number.
+    :func:`blocks_table` the Parquet columns of a chunk's blocks, without a Python object per number.
     """
 
     index: np.ndarray
@@ -195,38 +195,6 @@ class ResultBlock:
             out.append(r)
         return out
 
-    def to_table(self, rows: np.ndarray) -> Any:
-        """The Parquet columns of :func:`result_schema` (``rows``: each result's line or row)."""
-        from .parquet import require_pyarrow
-
-        pa = require_pyarrow()
-        nb = len(self)
-        schema = result_schema()
-        cols: dict[str, Any] = {
-            "index": pa.array(self.index, type=pa.int64()), "ok": pa.array(np.ones(nb, dtype=np.bool_)),
-            "row": pa.array(np.asarray(rows, dtype=np.int64)), "n_q": pa.array(np.full(nb, self.n_q, dtype=np.int64)),
-            "n_c": pa.array(np.full(nb, self.n_c, dtype=np.int64)), "engine": _names(pa, np.zeros(nb), ["fast"])}
-        if self.form_closure is not None and self._keep("form_closure"):
-            cols["form_closure"] = pa.array(self.form_closure)
-            cols["measure"] = pa.array(self.measure, type=pa.float64())
-        if self.strong_force_closure is not None and self._keep("strong_force_closure"):
-            cols["strong_force_closure"] = pa.array(self.strong_force_closure)
-            assert self.objective is not None
-            cols["objective"] = pa.array(self.objective, mask=~np.isfinite(self.objective))
-        if self.closure is not None and self._keep("closure"):
-            cols["closure"] = _names(pa, self.closure, list(CLOSURE_NAMES))
-        if self.status is not None and self._keep("motion"):
-            assert self.q_dot is not None and self.forces is not None and self.maintained is not None
-            codes = np.asarray(self.status, dtype=np.int64)
-            top = max(self.status_names) + 1
-            cols["status"] = _names(pa, codes, [self.status_names.get(i, "") for i in range(top)])
-            none = pa.array((codes != 0) & (codes != 1))
-            cols["q_dot"] = _lists(pa, pa.array(self.q_dot.reshape(-1)), nb, self.n_q, none)
-            cols["forces"] = _lists(pa, pa.array(self.forces.reshape(-1)), nb, self.n_c, none)
-            modes = _names(pa, np.where(self.maintained.reshape(-1), 0, 1), ["maintained", "breaking"])
-            cols["modes"] = _lists(pa, modes, nb, self.n_c, none)
-        return pa.table([cols[f.name] if f.name in cols else pa.nulls(nb, f.type) for f in schema], schema=schema)
-
 
 def _names(pa: Any, codes: np.ndarray, names: list[str]) -> Any:
     """Strings from codes (a dictionary array, cast: no Python string per value)."""
@@ -234,9 +202,63 @@ def _names(pa: Any, codes: np.ndarray, names: list[str]) -> Any:
                                           pa.array(names, type=pa.string())).cast(pa.string())
 
 
-def _lists(pa: Any, values: Any, nb: int, width: int, null: Any) -> Any:
-    offsets = pa.array(np.arange(0, nb * width + 1, width, dtype=np.int32))
-    return pa.ListArray.from_arrays(offsets, values, mask=null)
+def _ragged_take(values, starts, lengths, order):
+    """The lists (``starts``, ``lengths`` into ``values``) in ``order``: ``(offsets, values)``."""
+    lens = lengths[order]
+    offsets = np.zeros(lens.size + 1, dtype=np.int64)
+    np.cumsum(lens, out=offsets[1:])
+    total = int(offsets[-1])
+    at = np.repeat(starts[order] - offsets[:-1], lens) + np.arange(total)
+    return offsets, values[at]
+
+
+def blocks_table(blocks: Sequence[ResultBlock], rows: np.ndarray, start: int) -> Any:
+    """The Parquet columns (:func:`result_schema`) of every result of ``blocks``, in index order, made
+    at once (one set of arrays for the whole chunk: ``rows`` each record's line or row, record
+    ``start`` first)."""
+    from .parquet import require_pyarrow
+
+    pa = require_pyarrow()
+    blocks = [b for b in blocks if len(b)]
+    schema = result_schema()
+    index = np.concatenate([b.index for b in blocks])
+    order = np.argsort(index, kind="stable")
+    nb = index.size
+    n_q = np.concatenate([np.full(len(b), b.n_q, dtype=np.int64) for b in blocks])
+    n_c = np.concatenate([np.full(len(b), b.n_c, dtype=np.int64) for b in blocks])
+    first = blocks[0]
+
+    def cat(name: str) -> np.ndarray:
+        return np.concatenate([getattr(b, name) for b in blocks])[order]
+
+    cols: dict[str, Any] = {
+        "index": pa.array(index[order]), "ok": pa.array(np.ones(nb, dtype=np.bool_)),
+        "row": pa.array(np.asarray(rows, dtype=np.int64)[index[order] - start]), "n_q": pa.array(n_q[order]),
+        "n_c": pa.array(n_c[order]), "engine": _names(pa, np.zeros(nb), ["fast"])}
+    if first.form_closure is not None and first._keep("form_closure"):
+        cols["form_closure"] = pa.array(cat("form_closure"))
+        cols["measure"] = pa.array(cat("measure"), type=pa.float64())
+    if first.strong_force_closure is not None and first._keep("strong_force_closure"):
+        cols["strong_force_closure"] = pa.array(cat("strong_force_closure"))
+        objective = cat("objective")
+        cols["objective"] = pa.array(objective, mask=~np.isfinite(objective))
+    if first.closure is not None and first._keep("closure"):
+        cols["closure"] = _names(pa, cat("closure"), list(CLOSURE_NAMES))
+    if first.status is not None and first._keep("motion"):
+        codes = cat("status").astype(np.int64)
+        top = max(first.status_names) + 1
+        cols["status"] = _names(pa, codes, [first.status_names.get(i, "") for i in range(top)])
+        none = pa.array((codes != 0) & (codes != 1))
+        for name, key, width in (("q_dot", "q_dot", n_q), ("forces", "forces", n_c)):
+            values = np.concatenate([getattr(b, key).reshape(-1) for b in blocks])
+            starts = np.cumsum(width) - width
+            offsets, picked = _ragged_take(values, starts, width, order)
+            cols[name] = pa.ListArray.from_arrays(pa.array(offsets.astype(np.int32)), pa.array(picked), mask=none)
+        maint = np.concatenate([b.maintained.reshape(-1) for b in blocks])
+        offsets, picked = _ragged_take(maint, np.cumsum(n_c) - n_c, n_c, order)
+        modes = _names(pa, np.where(picked, 0, 1), ["maintained", "breaking"])
+        cols["modes"] = pa.ListArray.from_arrays(pa.array(offsets.astype(np.int32)), modes, mask=none)
+    return pa.table([cols[f.name] if f.name in cols else pa.nulls(nb, f.type) for f in schema], schema=schema)
 
 
 def merge_results(blocks: Sequence[ResultBlock], others: dict[int, dict[str, Any]]) -> list[dict[str, Any]]:
@@ -259,14 +281,14 @@ def encode_results(encoding: str, blocks: Sequence[ResultBlock], others: dict[in
 
     pa = require_pyarrow()
     rows_arr = np.asarray(rows, dtype=np.int64)
-    tables = [b.to_table(rows_arr[b.index - start]) for b in blocks if len(b)]
-    order = [b.index for b in blocks if len(b)]
-    if others:
-        keys = sorted(others)
-        tables.append(results_table([others[i] for i in keys], [int(rows_arr[i - start]) for i in keys]))
-        order.append(np.array(keys, dtype=np.int64))
-    if not tables:
-        return result_schema().empty_table()
+    full = [b for b in blocks if len(b)]
+    tables = [blocks_table(full, rows_arr, start)] if full else []
+    if not others:  # (the blocks' table is in index order already)
+        return tables[0] if tables else result_schema().empty_table()
+    order = [np.sort(np.concatenate([b.index for b in full]))] if full else []
+    keys = sorted(others)
+    tables.append(results_table([others[i] for i in keys], [int(rows_arr[i - start]) for i in keys]))
+    order.append(np.array(keys, dtype=np.int64))
     table = pa.concat_tables(tables)
     return table.take(pa.array(np.argsort(np.concatenate(order), kind="stable")))
 
