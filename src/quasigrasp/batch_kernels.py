@@ -230,6 +230,34 @@ def predict_motion_batch(
     indeterminate its velocity is the exact LP vertex (no tie-break).
     """
     w, gv, bv, engine, length, status = _setup(W, g, b, engine, length_scale, hand=True)
+    return _predict_motion(w, gv, bv, engine, length, status, tolerances, mass_matrix)
+
+
+def _prepared(w: FloatArray, g: FloatArray, b: FloatArray, length: FloatArray
+              ) -> tuple[FloatArray, FloatArray, FloatArray, str, FloatArray, NDArray[np.int8]]:
+    """What :func:`_setup` gives, for kernel inputs the batch made itself from checked columns
+    (:func:`quasigrasp.batch.records.kernel_stacks`: float64, C-ordered, finite numbers far below
+    ``MAX_MAGNITUDE``, unit normals, positive length scales): nothing to check again."""
+    return w, g, b, resolve_engine("auto"), length, np.full(w.shape[0], NUMERICAL_TROUBLE, dtype=np.int8)
+
+
+def predict_motion_prepared(w: FloatArray, g: FloatArray, b: FloatArray, length: FloatArray) -> MotionBatch:
+    """:func:`predict_motion_batch` (default tolerances, least-norm tie-break) of kernel inputs the
+    batch made itself (:func:`_prepared`: not checked again)."""
+    return _predict_motion(*_prepared(w, g, b, length), DEFAULT_TOLERANCES, None)
+
+
+def closures_prepared(w: FloatArray, g: FloatArray, length: FloatArray
+                      ) -> tuple[BoolArray, FloatArray, BoolArray, FloatArray]:
+    """:func:`closures_batch` (default tolerances) of kernel inputs the batch made itself
+    (:func:`_prepared`: not checked again)."""
+    w, g, _, engine, length, status = _prepared(w, g, g, length)
+    return _closures(w, g, engine, length, status, DEFAULT_TOLERANCES)
+
+
+def _predict_motion(w: FloatArray, gv: FloatArray, bv: FloatArray, engine: str, length: FloatArray,
+                    status: NDArray[np.int8], tolerances: Tolerances, mass_matrix: ArrayLike | None) -> MotionBatch:
+    """:func:`predict_motion_batch` of its checked inputs."""
     nb, n_q, n_c = w.shape
     chol = _cholesky_factors(mass_matrix, nb, n_q, tolerances)
     q_dot = np.full((nb, n_q), np.nan)
@@ -342,6 +370,12 @@ def closures_batch(W: ArrayLike, g: ArrayLike, *, tolerances: Tolerances = DEFAU
     (False, 0.0, True)
     """
     w, gv, _, engine, length, status = _setup(W, g, None, engine, length_scale)
+    return _closures(w, gv, engine, length, status, tolerances)
+
+
+def _closures(w: FloatArray, gv: FloatArray, engine: str, length: FloatArray, status: NDArray[np.int8],
+              tolerances: Tolerances) -> tuple[BoolArray, FloatArray, BoolArray, FloatArray]:
+    """:func:`closures_batch` of its checked inputs."""
     nb, n_q, n_c = w.shape
     sfc = np.zeros(nb, dtype=np.bool_)
     objective = np.full(nb, np.nan)

@@ -146,13 +146,14 @@ def test_over_size_grasps_reach_no_kernel(sized, tmp_path, monkeypatch) -> None:
     from quasigrasp.batch import records as batch_records
 
     seen: list[int] = []
-    kernel = batch_records.bk.closures_batch
+    for name in ("closures_batch", "closures_prepared"):  # (checked inputs, and the batch's own)
+        kernel = getattr(batch_records.bk, name)
 
-    def spy(w, g, **kw):
-        seen.append(w.shape[2])
-        return kernel(w, g, **kw)
+        def spy(w, *args, kernel=kernel, **kw):
+            seen.append(w.shape[2])
+            return kernel(w, *args, **kw)
 
-    monkeypatch.setattr(batch_records.bk, "closures_batch", spy)
+        monkeypatch.setattr(batch_records.bk, name, spy)
     src = write_jsonl(tmp_path / "g.jsonl", sized)
     summary = analyze_file(src, tmp_path / "out.jsonl", fast=True, max_contacts=LIMIT, progress=False)
     assert summary.bad > 0 and seen and max(seen) <= LIMIT

@@ -223,6 +223,7 @@ class _Stack:
         self.parts: list[tuple[np.ndarray, ...]] = []
         self.index: list[np.ndarray] = []
         self.grasp_of: list[Any] = []  # per part: columns (grasps made on demand) or a list of Grasps
+        self.prepared = True  # every part made from checked columns (the kernels need not check them again)
 
     def add_columns(self, c: ContactColumns) -> None:
         self.parts.append(kernel_arrays(c))
@@ -236,6 +237,7 @@ class _Stack:
         self.grasp_of.append(lambda k, rows=rows: grasp_from_dict(r.grasp_dict(int(rows[k]))))
 
     def add_grasps(self, items: list[tuple[int, Grasp]]) -> None:
+        self.prepared = False
         arrays = [g.centered_arrays() for _, g in items]
         w = np.stack([a[0] for a in arrays])
         gx = np.stack([a[1] for a in arrays])
@@ -269,6 +271,7 @@ class _Rows:
 
     def __init__(self, stack: _Stack | _Rows, rows: np.ndarray) -> None:
         self._stack, self._rows = stack, rows
+        self.prepared = stack.prepared
         self._arrays = tuple(a[rows] for a in stack.arrays())
         self._index = stack.all_index()[rows]
 
@@ -373,15 +376,26 @@ def _fast_stack(stack: _Stack | _Rows, sections: tuple[str, ...], blocks: list[R
     need_sfc = bool(want & {"strong_force_closure", "closure"})
     need_closure = need_fc and need_sfc
     block = ResultBlock(stack.all_index(), n_q, n_c, tuple(sections), bk.MOTION_STATUS_NAMES)
+    if stack.prepared:  # made here from checked columns: not checked again
+        def closures(w: np.ndarray, g: np.ndarray, length: np.ndarray) -> tuple[np.ndarray, ...]:
+            return bk.closures_prepared(w, g, length)
+
+        def motion_of(w: np.ndarray, g: np.ndarray, b: np.ndarray, length: np.ndarray) -> bk.MotionBatch:
+            return bk.predict_motion_prepared(w, g, b, length)
+    else:
+        def closures(w: np.ndarray, g: np.ndarray, length: np.ndarray) -> tuple[np.ndarray, ...]:
+            return bk.closures_batch(w, g, length_scale=length)
+
+        def motion_of(w: np.ndarray, g: np.ndarray, b: np.ndarray, length: np.ndarray) -> bk.MotionBatch:
+            return bk.predict_motion_batch(w, g, b, length_scale=length)
     if need_fc and need_sfc:  # one pass: Theorem 3 decides form closure first
-        block.form_closure, block.measure, block.strong_force_closure, block.objective = bk.closures_batch(
-            w, gx, length_scale=length)
+        block.form_closure, block.measure, block.strong_force_closure, block.objective = closures(w, gx, length)
     elif need_fc:
         block.form_closure, block.measure = bk.form_closure_batch(w, length_scale=length)
     elif need_sfc:
         block.strong_force_closure, block.objective = bk.strong_force_closure_batch(w, gx, length_scale=length)
     if "motion" in want or need_closure:  # (closure: "none" without equilibrium)
-        motion = bk.predict_motion_batch(w, gx, b, length_scale=length)
+        motion = motion_of(w, gx, b, length)
         block.status = motion.status
         block.q_dot = np.einsum("bji,bj->bi", s, motion.object_velocity)  # twists about the reference point
         block.forces, block.maintained = motion.contact_forces, motion.maintained
@@ -392,12 +406,13 @@ def _fast_stack(stack: _Stack | _Rows, sections: tuple[str, ...], blocks: list[R
             block.maintained[k] = [m == "maintained" for m in ref.contact_modes or ()]
         if need_closure:  # does some c >= 0 balance g_ext? (13) bounded; where (3') is infeasible, the hand at rest
             balanced = (motion.status == bk.FIRST_ORDER_STABLE) | (motion.status == bk.INDETERMINATE)
-            infeasible = np.flatnonzero(motion.status == bk.INFEASIBLE_MOTION)
-            if infeasible.size:
-                again = bk.predict_motion_batch(w[infeasible], gx[infeasible], np.zeros((infeasible.size, n_c)),
-                                                length_scale=length[infeasible])
-                balanced[infeasible] = (again.status == bk.FIRST_ORDER_STABLE) | (again.status == bk.INDETERMINATE)
             assert block.form_closure is not None and block.strong_force_closure is not None
+            # (only where the closure is not form or strong force closure already)
+            infeasible = np.flatnonzero((motion.status == bk.INFEASIBLE_MOTION) & ~block.form_closure
+                                        & ~block.strong_force_closure)
+            if infeasible.size:
+                again = motion_of(w[infeasible], gx[infeasible], np.zeros((infeasible.size, n_c)), length[infeasible])
+                balanced[infeasible] = (again.status == bk.FIRST_ORDER_STABLE) | (again.status == bk.INDETERMINATE)
             block.closure = np.where(block.form_closure, 0, np.where(block.strong_force_closure, 1,
                                                                        np.where(balanced, 2, 3)))
     blocks.append(block)

@@ -180,7 +180,7 @@ class RaggedColumns:
 def numbers_ok(values: FloatArray, bound: float = FAST_BOUND) -> NDArray[np.bool_]:
     """Per row of ``values`` (B, ...): every entry finite with magnitude at most ``bound`` (nan fails)."""
     flat = values.reshape(values.shape[0], -1)
-    if not flat.shape[1]:
+    if not flat.shape[1] or max(float(flat.max()), -float(flat.min())) <= bound:  # all (NaN fails: max is NaN)
         return np.ones(flat.shape[0], dtype=np.bool_)
     return (np.abs(flat) <= bound).all(axis=1)
 
@@ -188,6 +188,8 @@ def numbers_ok(values: FloatArray, bound: float = FAST_BOUND) -> NDArray[np.bool
 def normals_ok(normals: FloatArray) -> NDArray[np.bool_]:
     """Per grasp: no normal of (squared) length too small to normalise."""
     n2 = np.add.reduce(normals * normals, axis=2)
+    if n2.size and float(n2.min()) >= _TINY_NORMAL2:  # all (NaN fails)
+        return np.ones(n2.shape[0], dtype=np.bool_)
     return (n2 >= _TINY_NORMAL2).all(axis=1)
 
 

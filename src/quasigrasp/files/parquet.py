@@ -387,7 +387,8 @@ def _column(table: Any, name: str) -> Any:
         return None
     pa = require_pyarrow()
     col = table.column(name)
-    col = col.combine_chunks() if isinstance(col, pa.ChunkedArray) else col
+    if isinstance(col, pa.ChunkedArray):  # one chunk (a row group, or a slice of one): as it is, not copied
+        col = col.chunk(0) if col.num_chunks == 1 else col.combine_chunks()
     want = grasp_schema().field(name).type
     if col.type != want:
         col = col.cast(want)
