@@ -323,3 +323,47 @@ def test_columns_give_the_grasps_arrays(records) -> None:
             assert np.allclose(w[k], w0, atol=1e-12) and np.allclose(s[k], s0, atol=1e-12)
             assert np.allclose(gx[k], g0, atol=1e-12 * (1.0 + np.abs(g0).max()))
             assert np.allclose(b[k], b0, atol=1e-15) and length[k] == pytest.approx(l0, rel=1e-14)
+
+
+def test_ragged_stacks_are_each_grasps_arrays(records) -> None:
+    """A ragged batch (any numbers of contacts, both forms, some hands moving): each grasp's stacked
+    kernel inputs are, bit for bit, those of the grasp alone; the compiled construction and the
+    interpreted one (no numba) give the same numbers."""
+    from quasigrasp.batch.records import kernel_arrays, kernel_stacks
+    from quasigrasp.core.jit import HAVE_NUMBA, interpreted
+    from quasigrasp.core.scaling import contact_arrays_into
+    from quasigrasp.files.grasp_columns import columns_from_records
+    from quasigrasp.files.parquet import ragged_from_arrow, table_from_records
+
+    table, bad = table_from_records(records)
+    assert not bad
+    groups, slow = ragged_from_arrow(table)
+    assert not slow and {r.dim for r in groups} == {2, 3}
+    alone = {int(c.index[k]): c.take(np.array([k])) for c in columns_from_records(records)[0] for k in range(len(c))}
+    seen = 0
+    for r in groups:
+        assert len(set(r.n_c.tolist())) > 3 and r.gravity.any() and not r.gravity.all()
+        for n_c, rows, arrays in kernel_stacks(r):
+            assert arrays[0].shape[2] == n_c
+            for k, row in enumerate(rows.tolist()):
+                one = kernel_arrays(alone[int(r.index[row])])
+                for got, want in zip(arrays, one, strict=True):
+                    assert got[k].tobytes() == want[0].tobytes()  # bit for bit, signs of zeros too
+                for got in arrays[:3]:  # W, g and b without -0.0
+                    assert not np.signbit(got[k][got[k] == 0]).any()
+                seen += 1
+        if HAVE_NUMBA:  # the same function interpreted, on the same inputs
+            d, n_q, nb = r.dim, r.n_q, len(r)
+            order = np.argsort(r.n_c, kind="stable")
+            w_at = np.cumsum(r.n_c[order] * n_q) - r.n_c[order] * n_q
+            outs = []
+            for f in (contact_arrays_into, interpreted(contact_arrays_into)):
+                o = (np.empty(int(r.n_c.sum()) * n_q), np.empty(int(r.n_c.sum())), np.empty((nb, n_q)), np.empty(nb),
+                     np.empty((nb, d)))
+                hand = np.zeros((0, d)) if r.hand_velocity is None else r.hand_velocity
+                f(r.points, r.normals, hand, r.first, r.n_c, r.gravity, r.external_wrench, r.mass, r.center_of_mass,
+                  r.acceleration, order, w_at, 1e-12, *o)
+                outs.append(o)
+            for a, b in zip(*outs, strict=True):
+                np.testing.assert_array_equal(a, b)
+    assert seen == len(records)

@@ -141,3 +141,64 @@ def test_conditioning_class(engine: str, seed: int) -> None:
         np.testing.assert_allclose(s_out[:-1], s_a[:-1], rtol=1e-12)
     else:
         assert out is a or np.array_equal(out, a)
+
+
+def _wide(seed: int) -> tuple[np.ndarray, np.ndarray]:
+    """A wide W (3 or 6 rows, up to 40 columns) with singular values from 1 down to 10^-12 (or exact
+    zeros), at any scale, and a g."""
+    rng = np.random.default_rng(seed)
+    k = int(rng.choice([3, 6]))
+    m = int(rng.integers(k + 1, 41))
+    u, _ = np.linalg.qr(rng.standard_normal((k, k)))
+    v, _ = np.linalg.qr(rng.standard_normal((m, k)))
+    s = 10.0 ** -rng.uniform(0.0, 12.0, size=k)
+    s[0] = 1.0
+    if rng.random() < 0.15:
+        s[rng.integers(1, k)] = 0.0
+    if rng.random() < 0.2:  # near the rank rule's edge, 1e-9
+        s[-1] = 10.0 ** rng.uniform(-10.0, -8.0)
+    w = (u * s) @ v.T * 10.0 ** rng.uniform(-3.0, 3.0)
+    return w, rng.standard_normal(k)
+
+
+def _sne_error(cond: float, ref: np.ndarray) -> float:
+    """How far ``W^T (W W^T)^{-1} g`` (the seminormal equations: the shortcut, and the SVD path's
+    :func:`~quasigrasp.core.linalg.wide_min_norm` alike) may be from LAPACK's ``pinv`` (about eps
+    cond^2 relative)."""
+    return (1e-14 + 1e-15 * cond**2) * float(np.abs(ref).max()) + 1e-300
+
+
+@pytest.mark.skipif(not HAVE_NUMBA, reason="the shortcut runs compiled only (interpreted, LAPACK decides)")
+@settings(max_examples=3000, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1))
+def test_full_rank_shortcut_agrees_with_lapack(seed: int) -> None:
+    """``full_rank_min_norm`` proves full rank only where LAPACK's singular values give it, and then its
+    W^+ g is numpy's ``pinv``; the closure core's rank and ``W^+ g`` are those of the SVD either way."""
+    from quasigrasp.core.closure import closure_rank_and_min_norm
+
+    w, g = _wide(seed)
+    k = w.shape[0]
+    s = np.linalg.svd(w, compute_uv=False)
+    cond = s[0] / s[-1] if s[-1] > 0 else np.inf
+    x = np.empty(w.shape[1])
+    proved = linalg.full_rank_min_norm(w, g, 1e-9, x)
+    ref = np.linalg.pinv(w) @ g
+    if proved:
+        assert s[-1] > 1e-9 * s[0]
+        np.testing.assert_allclose(x, ref, rtol=0, atol=_sne_error(cond, ref))
+    else:
+        assert cond > 1e8 / k  # not proved: within the proof's slack (cond_F <= k cond_2, a factor 2) of 1e9
+    rank, xc = closure_rank_and_min_norm(w, g, 1e-9, 1e-15)
+    assert rank == _lapack_rank(w, 1e-9)
+    if rank == k:
+        np.testing.assert_allclose(xc, ref, rtol=0, atol=_sne_error(cond, ref))
+
+
+@pytest.mark.skipif(not HAVE_NUMBA, reason="compiled only")
+def test_full_rank_shortcut_takes_the_usual_grasp() -> None:
+    """Well-conditioned W (the usual grasp) never reach the Jacobi sweeps."""
+    rng = np.random.default_rng(5)
+    for _ in range(500):
+        k = int(rng.choice([3, 6]))
+        w = rng.standard_normal((k, int(rng.integers(k + 1, 19))))
+        assert linalg.full_rank_min_norm(w, rng.standard_normal(k), 1e-9, np.empty(w.shape[1]))

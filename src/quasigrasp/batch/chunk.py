@@ -183,6 +183,18 @@ def _warm_kernels() -> None:
     w = np.array([[[0.0, 0.0, 1.0], [1.0, 1.0, 0.0], [0.0, 1.0, -0.5]]])
     g, b, length = np.array([[-0.5, -1.0, -0.5]]), np.zeros((1, 3)), np.ones(1)
     with contextlib.suppress(Exception):
+        _warm_inputs()
         bk.predict_motion_batch(w, g, b, length_scale=length)
         bk.form_closure_batch(w, length_scale=length)
         bk.strong_force_closure_batch(w, g, length_scale=length)
+
+
+def _warm_inputs() -> None:
+    """Load the compiled construction of the kernels' inputs (one call on a tiny grasp)."""
+    import numpy as np
+
+    from ..files.grasp_columns import ContactColumns
+    from .records import kernel_arrays
+
+    one = np.array([[[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]]])
+    kernel_arrays(ContactColumns(2, 3, np.zeros(1, dtype=np.int64), one, -one + 0.5, external_wrench=np.zeros((1, 3))))

@@ -62,6 +62,11 @@ quasigrasp batch: Parquet output, one row per record of INPUT, in order
 A column of a section left out by --only is null."""
 
 
+#: the result columns written with a dictionary of their values (the strings, few distinct ones); the
+#: numbers are not: trying a dictionary on them first took a third of a chunk's write
+_DICTIONARY = ["closure", "status", "modes", "engine", "error", "name"]
+
+
 def result_schema() -> Any:
     from .parquet import require_pyarrow
 
@@ -539,7 +544,7 @@ class ParquetOutput:
 
         assert start == self.done, (start, self.done)
         name = self.parts / f"part-{start:012d}-{count:09d}.parquet"
-        write_atomic(name, lambda tmp: pq.write_table(table, tmp), force=True, field="-o")
+        write_atomic(name, lambda tmp: pq.write_table(table, tmp, use_dictionary=_DICTIONARY), force=True, field="-o")
         self._pending.append(name)
         self.done += count
 
@@ -551,7 +556,7 @@ class ParquetOutput:
             return
 
         def writer(tmp: str) -> None:
-            with pq.ParquetWriter(tmp, result_schema()) as out:
+            with pq.ParquetWriter(tmp, result_schema(), use_dictionary=_DICTIONARY) as out:
                 for part in self._pending:
                     out.write_table(pq.read_table(part))
 
