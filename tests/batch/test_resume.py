@@ -10,6 +10,7 @@ import sys
 import time
 from pathlib import Path
 
+import pyarrow as pa
 import pyarrow.parquet as pq
 import pytest
 from _batchdata import subprocess_env, synthetic, write_jsonl
@@ -74,11 +75,14 @@ def test_resume_after_sigkill_parquet(source, tmp_path) -> None:
     out = tmp_path / "out.parquet"
     parts = tmp_path / "out.parquet.parts"
     proc = _start([str(source), "-o", str(out), "--chunk-size", str(CHUNK)])
-    _wait_for(proc, lambda: parts.is_dir() and len(list(parts.glob("part-*.parquet"))) >= 3)
+    _wait_for(proc, lambda: parts.is_dir() and len(list(parts.glob("part-*.arrow"))) >= 3)
     os.kill(proc.pid, signal.SIGKILL)
     proc.wait(timeout=30)
     assert not out.exists()
-    (parts / "part-000000000999-000000006.parquet.tmp").write_bytes(b"PAR1 torn")  # a half-written part
+    (parts / "part-000000000999-000000006.arrow.tmp").write_bytes(b"ARROW1 torn")  # a half-written part
+    first = sorted(parts.glob("part-*.arrow"))[0]  # a part as an earlier version wrote it (Parquet) is kept too
+    pq.write_table(pa.ipc.open_file(pa.OSFile(str(first))).read_all(), first.with_suffix(".parquet"))
+    first.unlink()
     summary = analyze_file(source, out, resume=True, chunk_size=CHUNK, progress=False)
     assert 0 < summary.computed < N and summary.records == N and not parts.exists()
     analyze_file(source, tmp_path / "ref.parquet", chunk_size=40, progress=False)
