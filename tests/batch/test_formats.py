@@ -367,3 +367,16 @@ def test_ragged_stacks_are_each_grasps_arrays(records) -> None:
             for a, b in zip(*outs, strict=True):
                 np.testing.assert_array_equal(a, b)
     assert seen == len(records)
+
+
+def test_the_batch_process_keeps_its_memory() -> None:
+    """The command line's choice of pyarrow pool: jemalloc where pyarrow has it, else the system's."""
+    from quasigrasp.files.parquet import prefer_steady_memory_pool
+
+    before = pa.default_memory_pool()
+    try:
+        name = prefer_steady_memory_pool()
+        assert name == pa.default_memory_pool().backend_name
+        assert name == ("jemalloc" if "jemalloc" in pa.supported_memory_backends() else "system")
+    finally:
+        pa.set_memory_pool(before)

@@ -114,6 +114,9 @@ class _Serial:
 
 def _worker_init() -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent stops the run cleanly
+    from ..files.parquet import prefer_steady_memory_pool
+
+    prefer_steady_memory_pool()  # a worker reads its chunks itself
     with contextlib.suppress(Exception):
         import numba
 

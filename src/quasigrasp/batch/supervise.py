@@ -149,6 +149,9 @@ def _run_job(conn: Connection, task: Task, index: list[int] | None, options: Opt
 def _warm_up(options: Options, one_thread: bool) -> None:
     """What a child loads before its first record (not on any record's clock)."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent stops the run cleanly
+    from ..files.parquet import prefer_steady_memory_pool
+
+    prefer_steady_memory_pool()  # a child reads its chunks itself
     if one_thread:
         with contextlib.suppress(Exception):
             import numba

@@ -95,9 +95,10 @@ def _batch(input_path: str | None, output: str | None, use_kernels: bool, sectio
         raise click.UsageError("Missing argument 'INPUT'.")
     for name, suffix in (("INPUT", input_path), ("OUTPUT", output or "")):
         if suffix.lower().endswith(".parquet"):
-            from ...files.parquet import require_pyarrow
+            from ...files.parquet import prefer_steady_memory_pool, require_pyarrow
 
             require_pyarrow()
+            prefer_steady_memory_pool()  # (this process reads or writes chunk after chunk)
         del name
     if resume and force:
         raise GraspInputError("--resume", "give --resume or --force, not both")
