@@ -23,6 +23,7 @@ from .jit import borrowed, interpreted, jit, prange
 from .linalg import (
     full_rank_min_norm,
     lstsq_min_norm,
+    matvec,
     null_space_basis,
     numerical_rank,
     rank_of_singular_values,
@@ -140,14 +141,7 @@ def closure_min_norm(w: FloatArray, g: FloatArray, cutoff: float) -> FloatArray:
     if n_c <= LARGE_N_C or n_c <= n_q:
         return lstsq_min_norm(w, g, cutoff)
     q, r = wide_factor(w)
-    u = lstsq_min_norm(transposed(r), g, cutoff)
-    x = np.zeros(n_c)
-    for t in range(n_c):
-        s = 0.0
-        for k in range(n_q):
-            s += q[t, k] * u[k]
-        x[t] = s
-    return x
+    return matvec(q, lstsq_min_norm(transposed(r), g, cutoff))
 
 
 @jit

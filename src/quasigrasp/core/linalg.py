@@ -214,23 +214,10 @@ def full_rank_min_norm(w: FloatArray, g: FloatArray, rtol: float, x: FloatArray)
             work[i, j] = low[i, j]
     if not proved_by_inverse(work, k, rtol):
         return False
-    u = np.empty(k)  # L^{-1} g
-    for i in range(k):
-        s = 0.0
-        for j in range(k):
-            s += work[i, k + j] * g[j]
-        u[i] = s
-    v = np.empty(k)  # L^{-T} u
-    for i in range(k):
-        s = 0.0
-        for j in range(k):
-            s += work[j, k + i] * u[j]
-        v[i] = s
+    inverse = work[:, k:]
+    xt = rmatvec(w, rmatvec(inverse, matvec(inverse, g)))  # W^T L^{-T} L^{-1} g
     for t in range(m):
-        s = 0.0
-        for i in range(k):
-            s += w[i, t] * v[i]
-        x[t] = s
+        x[t] = xt[t]
     return True
 
 
