@@ -22,8 +22,10 @@ Records parsed by orjson (:func:`columns_from_records` with ``raws``) also carry
 ``:`` in their text: a fast record must have exactly as many keys, else it may hide a duplicate
 key (orjson keeps the last) and is slow (the standard parser then names the duplicate).
 
-Parquet batches (:mod:`.parquet`) are turned into the same columns by :func:`columns_from_arrow`
-there, without a Python object per number.
+Parquet batches (:mod:`.parquet`) are checked the same way by :func:`~.parquet.ragged_from_arrow`,
+a whole batch at once, into :class:`RaggedColumns` (one per dimension, any numbers of contacts),
+without a Python object per number; :meth:`ContactColumns.ragged` gives a group the same form, from
+which the batch makes the kernels' inputs.
 """
 
 from __future__ import annotations
