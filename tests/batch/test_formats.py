@@ -380,3 +380,20 @@ def test_the_batch_process_keeps_its_memory() -> None:
         assert name == ("jemalloc" if "jemalloc" in pa.supported_memory_backends() else "system")
     finally:
         pa.set_memory_pool(before)
+
+
+def test_a_chunk_beyond_the_list_offsets_is_built_in_parts(monkeypatch, records) -> None:
+    """A chunk whose forces would overflow a list column's 32-bit offsets is built from halves (down to
+    halves of one shape's rows): the same table."""
+    from quasigrasp.batch.records import analyze_columns
+    from quasigrasp.files import batch_output
+    from quasigrasp.files.grasp_columns import columns_from_records
+
+    groups, _ = columns_from_records(records)
+    blocks, others = analyze_columns(groups, [])
+    assert not others and len(blocks) > 2
+    rows = np.arange(len(records))
+    whole = batch_output.blocks_table(blocks, rows, 0)
+    monkeypatch.setattr(batch_output, "_LIST_LIMIT", 5)  # every block, and then every half, over it
+    parts = batch_output.blocks_table(blocks, rows, 0)
+    assert parts.equals(whole) and whole.column("index").to_pylist() == list(range(len(records)))

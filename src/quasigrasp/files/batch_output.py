@@ -19,6 +19,7 @@ The Parquet results have the columns of :data:`RESULT_COLUMNS_TEXT`.
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import json
 import os
 import re
@@ -207,6 +208,21 @@ def _names(pa: Any, codes: np.ndarray, names: list[str]) -> Any:
                                           pa.array(names, type=pa.string())).cast(pa.string())
 
 
+#: the most values a list column of one table holds (its offsets are 32-bit)
+_LIST_LIMIT = 2**31 - 1
+
+
+def _halves(blocks: list[ResultBlock]) -> list[list[ResultBlock]]:
+    """``blocks`` in two parts of about half the list values each (one block: its rows halved)."""
+    if len(blocks) > 1:
+        return [blocks[: len(blocks) // 2], blocks[len(blocks) // 2:]]
+    (b,) = blocks
+    half = len(b) // 2
+    arrays = {f.name: getattr(b, f.name) for f in dataclasses.fields(b) if isinstance(getattr(b, f.name), np.ndarray)}
+    return [[dataclasses.replace(b, **{k: v[rows] for k, v in arrays.items()})]
+            for rows in (slice(0, half), slice(half, None))]
+
+
 def _ragged_take(values, starts, lengths, order):
     """The lists (``starts``, ``lengths`` into ``values``) in ``order``: ``(offsets, values)``."""
     lens = lengths[order]
@@ -225,6 +241,11 @@ def blocks_table(blocks: Sequence[ResultBlock], rows: np.ndarray, start: int) ->
 
     pa = require_pyarrow()
     blocks = [b for b in blocks if len(b)]
+    if sum(len(b) * b.n_c for b in blocks) > _LIST_LIMIT and (len(blocks) > 1 or len(blocks[0]) > 1):
+        halves = _halves(blocks)  # beyond a list column's 32-bit offsets: halves
+        table = pa.concat_tables([blocks_table(h, rows, start) for h in halves])
+        index = np.concatenate([np.sort(np.concatenate([b.index for b in h])) for h in halves])
+        return table.take(pa.array(np.argsort(index, kind="stable")))
     schema = result_schema()
     index = np.concatenate([b.index for b in blocks])
     order = np.argsort(index, kind="stable")
