@@ -369,3 +369,24 @@ def test_resume_after_a_run_with_a_timed_out_record(tmp_path) -> None:
     assert summary.bad == 1 and summary.timed_out == 0
     assert read_jsonl(out) == expect(reference(recs, {3}, tmp_path, "resume"), {3: timed_out(0.4)})
     assert not (tmp_path / "out.jsonl.run.json").exists()
+
+
+def test_over_size_parquet_rows_get_no_kernel_inputs(sized, tmp_path, monkeypatch) -> None:
+    """From Parquet, a grasp over max_contacts (or too big for the dense kernels) is refused, or sent
+    one by one, before its kernel inputs are made."""
+    from quasigrasp.batch import records as batch_records
+
+    seen: list[int] = []
+    stacks = batch_records.kernel_stacks
+
+    def spy(r):
+        seen.extend(r.n_c.tolist())
+        return stacks(r)
+
+    monkeypatch.setattr(batch_records, "kernel_stacks", spy)
+    recs = [r for r in sized if "contacts" in r]
+    src = tmp_path / "g.parquet"
+    write_parquet(src, recs, row_group_size=7)
+    summary = analyze_file(src, tmp_path / "out.jsonl", fast=True, max_contacts=LIMIT, progress=False)
+    assert summary.bad == sum(n_contacts(r) > LIMIT for r in recs) > 0
+    assert seen and max(seen) <= LIMIT

@@ -382,18 +382,22 @@ def test_the_batch_process_keeps_its_memory() -> None:
         pa.set_memory_pool(before)
 
 
-def test_a_chunk_beyond_the_list_offsets_is_built_in_parts(monkeypatch, records) -> None:
-    """A chunk whose forces would overflow a list column's 32-bit offsets is built from halves (down to
-    halves of one shape's rows): the same table."""
-    from quasigrasp.batch.records import analyze_columns
+def test_a_chunk_beyond_the_list_offsets_is_built_in_ranges(monkeypatch, records) -> None:
+    """A chunk whose list columns would pass their 32-bit offsets is made as consecutive ranges of records
+    (blocks and error records alike), joined in index order without a reordering take: the same table."""
+    from quasigrasp.batch.records import analyze_columns, error_result
     from quasigrasp.files import batch_output
     from quasigrasp.files.grasp_columns import columns_from_records
 
-    groups, _ = columns_from_records(records)
+    groups, _ = columns_from_records(records[:-6])
     blocks, others = analyze_columns(groups, [])
     assert not others and len(blocks) > 2
-    rows = np.arange(len(records))
-    whole = batch_output.blocks_table(blocks, rows, 0)
-    monkeypatch.setattr(batch_output, "_LIST_LIMIT", 5)  # every block, and then every half, over it
-    parts = batch_output.blocks_table(blocks, rows, 0)
-    assert parts.equals(whole) and whole.column("index").to_pylist() == list(range(len(records)))
+    n = len(records)
+    others = {i: error_result(i, GraspInputError("points", "bad")) for i in range(n - 6, n)}
+    rows = np.arange(n)
+    whole = batch_output.encode_results("parquet", blocks, others, 0, rows)
+    monkeypatch.setattr(batch_output, "_LIST_LIMIT", 50)  # a few records a range
+    parts = batch_output.encode_results("parquet", blocks, others, 0, rows)
+    assert parts.column("forces").num_chunks > 10
+    assert parts.equals(whole) and whole.column("index").to_pylist() == list(range(n))
+    assert [r["ok"] for r in parts.to_pylist()] == [True] * (n - 6) + [False] * 6

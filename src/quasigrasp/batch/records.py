@@ -299,19 +299,32 @@ def analyze_columns(groups: list[ContactColumns], objects: list[tuple[int, Grasp
     for c in finish_groups(groups):
         stacks.setdefault((c.n_q, c.n_c), _Stack()).add_columns(c)
     out: dict[int, dict] = {}
+    blocks: list[ResultBlock] = []
     refusals: dict[int, GraspInputError | None] = {}
-    for r in ragged:
-        for n_c, rows, arrays in kernel_stacks(r):
+    for r in ragged:  # the grasps over max_contacts refused, and those over COMPILED_UP_TO, before any input is made
+        fit = np.ones(len(r), dtype=np.bool_)
+        for n_c in np.unique(r.n_c).tolist():
             exc = _refusal(n_c, max_contacts, refusals)
-            if exc is None:
-                stacks.setdefault((r.n_q, n_c), _Stack()).add_ragged(r, rows, arrays)
-            else:
-                for i in r.index[rows].tolist():
+            if exc is not None:
+                at = r.n_c == n_c
+                fit &= ~at
+                for i in r.index[at].tolist():
                     out[i] = error_result(i, exc)
+        big = fit & (r.n_c > COMPILED_UP_TO)
+        if big.any():  # the dense kernels grow as n_c^2: one by one to HiGHS, sparse
+            over = r.take(big)
+            one = _Stack()
+            one.grasp_of.append(lambda k, over=over: grasp_from_dict(over.grasp_dict(k)))
+            one.index.append(over.index)
+            _one_by_one(one, sections, out, blocks, max_contacts, watch)
+            fit &= ~big
+        if not fit.all():
+            r = r.take(fit)
+        for n_c, rows, arrays in kernel_stacks(r):
+            stacks.setdefault((r.n_q, n_c), _Stack()).add_ragged(r, rows, arrays)
     by_shape: dict[tuple[int, int], list[tuple[int, Grasp]]] = {}
     for index, grasp in objects:
         by_shape.setdefault((grasp.n_q, grasp.n_c), []).append((index, grasp))
-    blocks: list[ResultBlock] = []
     for key, items in by_shape.items():
         try:
             stacks.setdefault(key, _Stack()).add_grasps(items)

@@ -65,7 +65,7 @@ A column of a section left out by --only is null."""
 
 #: the result columns written with a dictionary of their values (the strings, few distinct ones); the
 #: numbers are not: trying a dictionary on them first took a third of a chunk's write
-_DICTIONARY = ["closure", "status", "modes", "engine", "error", "name"]
+_DICTIONARY = ["closure", "status", "modes.list.element", "engine", "error", "name"]  # (a list's strings: by path)
 
 
 def result_schema() -> Any:
@@ -212,17 +212,6 @@ def _names(pa: Any, codes: np.ndarray, names: list[str]) -> Any:
 _LIST_LIMIT = 2**31 - 1
 
 
-def _halves(blocks: list[ResultBlock]) -> list[list[ResultBlock]]:
-    """``blocks`` in two parts of about half the list values each (one block: its rows halved)."""
-    if len(blocks) > 1:
-        return [blocks[: len(blocks) // 2], blocks[len(blocks) // 2:]]
-    (b,) = blocks
-    half = len(b) // 2
-    arrays = {f.name: getattr(b, f.name) for f in dataclasses.fields(b) if isinstance(getattr(b, f.name), np.ndarray)}
-    return [[dataclasses.replace(b, **{k: v[rows] for k, v in arrays.items()})]
-            for rows in (slice(0, half), slice(half, None))]
-
-
 def _ragged_take(values, starts, lengths, order):
     """The lists (``starts``, ``lengths`` into ``values``) in ``order``: ``(offsets, values)``."""
     lens = lengths[order]
@@ -236,16 +225,12 @@ def _ragged_take(values, starts, lengths, order):
 def blocks_table(blocks: Sequence[ResultBlock], rows: np.ndarray, start: int) -> Any:
     """The Parquet columns (:func:`result_schema`) of every result of ``blocks``, in index order, made
     at once (one set of arrays for the whole chunk: ``rows`` each record's line or row, record
-    ``start`` first)."""
+    ``start`` first). Their lists must fit one column's 32-bit offsets (:func:`encode_results` cuts a
+    chunk that would not into ranges of records)."""
     from .parquet import require_pyarrow
 
     pa = require_pyarrow()
     blocks = [b for b in blocks if len(b)]
-    if sum(len(b) * b.n_c for b in blocks) > _LIST_LIMIT and (len(blocks) > 1 or len(blocks[0]) > 1):
-        halves = _halves(blocks)  # beyond a list column's 32-bit offsets: halves
-        table = pa.concat_tables([blocks_table(h, rows, start) for h in halves])
-        index = np.concatenate([np.sort(np.concatenate([b.index for b in h])) for h in halves])
-        return table.take(pa.array(np.argsort(index, kind="stable")))
     schema = result_schema()
     index = np.concatenate([b.index for b in blocks])
     order = np.argsort(index, kind="stable")
@@ -300,7 +285,8 @@ def encode_results(encoding: str, blocks: Sequence[ResultBlock], others: dict[in
                    start: int, rows: Sequence[int]) -> Any:
     """What an output writes for a chunk (records ``start`` on, ``rows`` their lines or rows): JSON lines
     (bytes) for "jsonl", a table for "parquet" (made where the chunk was analysed: in a worker process,
-    the parent only writes it)."""
+    the parent only writes it). A chunk whose list columns would pass their 32-bit offsets is made as
+    consecutive ranges of records, each a table in index order, joined without reordering."""
     if encoding != "parquet":
         return dumps_results(merge_results(blocks, others))
     from .parquet import require_pyarrow
@@ -308,12 +294,47 @@ def encode_results(encoding: str, blocks: Sequence[ResultBlock], others: dict[in
     pa = require_pyarrow()
     rows_arr = np.asarray(rows, dtype=np.int64)
     full = [b for b in blocks if len(b)]
-    tables = [blocks_table(full, rows_arr, start)] if full else []
+    index = np.concatenate([b.index for b in full] + [np.array(sorted(others), dtype=np.int64)])
+    width = np.concatenate([np.full(len(b), max(b.n_q, b.n_c), dtype=np.int64) for b in full]
+                           + [np.array([_list_values(others[i]) for i in sorted(others)], dtype=np.int64)])
+    if int(width.sum()) <= _LIST_LIMIT:
+        return _records_table(pa, full, others, rows_arr, start)
+    order = np.argsort(index, kind="stable")
+    ends = np.cumsum(width[order])
+    tables, lo = [], 0
+    while lo < order.size:  # ranges of records whose lists fit (a record alone always does)
+        hi = max(lo + 1, int(np.searchsorted(ends, (ends[lo - 1] if lo else 0) + _LIST_LIMIT, side="right")))
+        first, last = int(index[order[lo]]), int(index[order[hi - 1]])
+        part = [_block_rows(b, (b.index >= first) & (b.index <= last)) for b in full]
+        tables.append(_records_table(pa, [b for b in part if len(b)],
+                                     {i: r for i, r in others.items() if first <= i <= last}, rows_arr, start))
+        lo = hi
+    return pa.concat_tables(tables)
+
+
+def _list_values(result: dict[str, Any]) -> int:
+    """The most entries a result dictionary puts in one list column (its forces, modes or q_dot)."""
+    m = result.get("motion") or {}
+    return max([len(m.get(k) or ()) for k in ("object_velocity", "contact_forces", "contact_modes")] + [0])
+
+
+def _block_rows(b: ResultBlock, rows: np.ndarray) -> ResultBlock:
+    """The results ``rows`` (a mask) of a block, as a block."""
+    if rows.all():
+        return b
+    return dataclasses.replace(b, **{f.name: getattr(b, f.name)[rows] for f in dataclasses.fields(b)
+                                     if isinstance(getattr(b, f.name), np.ndarray)})
+
+
+def _records_table(pa: Any, blocks: list[ResultBlock], others: dict[int, dict[str, Any]], rows: np.ndarray,
+                   start: int) -> Any:
+    """The table of some blocks and result dictionaries, in index order (their lists must fit)."""
+    tables = [blocks_table(blocks, rows, start)] if blocks else []
     if not others:  # (the blocks' table is in index order already)
         return tables[0] if tables else result_schema().empty_table()
-    order = [np.sort(np.concatenate([b.index for b in full]))] if full else []
+    order = [np.sort(np.concatenate([b.index for b in blocks]))] if blocks else []
     keys = sorted(others)
-    tables.append(results_table([others[i] for i in keys], [int(rows_arr[i - start]) for i in keys]))
+    tables.append(results_table([others[i] for i in keys], [int(rows[i - start]) for i in keys]))
     order.append(np.array(keys, dtype=np.int64))
     table = pa.concat_tables(tables)
     return table.take(pa.array(np.argsort(np.concatenate(order), kind="stable")))

@@ -177,6 +177,22 @@ class RaggedColumns:
         """The grasp of each contact (C,)."""
         return np.repeat(np.arange(len(self), dtype=np.int64), self.n_c)
 
+    def take(self, rows: NDArray[np.bool_]) -> RaggedColumns:
+        """The grasps where ``rows`` (a mask) is True, as new columns (in order)."""
+        contacts = np.repeat(rows, self.n_c)
+        n = self.n_c[rows]
+        at = np.flatnonzero(rows)
+        source = self.grasp_dict
+
+        def grasp_dict(k: int) -> dict[str, Any]:
+            return source(int(at[k]))
+
+        return RaggedColumns(self.dim, self.index[rows], n, np.cumsum(n) - n, self.points[contacts],
+                             self.normals[contacts],
+                             None if self.hand_velocity is None else self.hand_velocity[contacts], self.gravity[rows],
+                             self.external_wrench[rows], self.mass[rows], self.center_of_mass[rows],
+                             self.acceleration[rows], grasp_dict)
+
 
 # ------------------------------------------------------------------------------ checks
 def numbers_ok(values: FloatArray, bound: float = FAST_BOUND) -> NDArray[np.bool_]:
