@@ -202,3 +202,26 @@ def test_full_rank_shortcut_takes_the_usual_grasp() -> None:
         k = int(rng.choice([3, 6]))
         w = rng.standard_normal((k, int(rng.integers(k + 1, 19))))
         assert linalg.full_rank_min_norm(w, rng.standard_normal(k), 1e-9, np.empty(w.shape[1]))
+
+
+@pytest.mark.skipif(not HAVE_NUMBA, reason="the shortcut runs compiled only (interpreted, LAPACK decides)")
+@pytest.mark.parametrize("cond", [1e2, 1e4, 1e5, 1e6])
+def test_full_rank_shortcut_solves_the_equilibrium(cond: float) -> None:
+    """``W x = g`` from the shortcut's x, refined once: to about eps cond, far below the 1e-7 of
+    Theorem 3's equilibrium test up to cond 1e6 (the seminormal solution alone: eps cond^2, 1e-7 at
+    cond 1e5)."""
+    rng = np.random.default_rng(int(cond))
+    worst = 0.0
+    for _ in range(200):
+        k = int(rng.choice([3, 6]))
+        m = int(rng.integers(k + 1, 19))
+        u, _ = np.linalg.qr(rng.standard_normal((k, k)))
+        v, _ = np.linalg.qr(rng.standard_normal((m, k)))
+        w = (u * np.geomspace(1.0, 1.0 / cond, k)) @ v.T
+        g = rng.standard_normal(k)
+        g /= np.abs(g).max()
+        x = np.empty(m)
+        assert linalg.full_rank_min_norm(w, g, 1e-9, x)
+        worst = max(worst, float(np.abs(w @ x - g).max()))
+        np.testing.assert_allclose(x, np.linalg.pinv(w) @ g, rtol=0, atol=1e-9 * max(1.0, np.abs(x).max()))
+    assert worst <= 50.0 * 2.2e-16 * cond, worst  # measured: 5e-15, 1e-12, 1.3e-11, 1e-10

@@ -201,8 +201,10 @@ def full_rank_min_norm(w: FloatArray, g: FloatArray, rtol: float, x: FloatArray)
     W's singular values are those of its triangular factor L (:func:`lower_factor`,
     ``W W^T = L L^T``), and :func:`proved_by_inverse` proves them above ``rtol * sigma_max`` from
     L and its inverse (a k x k elimination, a fifth of the Jacobi sweeps' cost). Then nothing is
-    cut off and ``W^+ g = W^T (W W^T)^{-1} g = W^T L^{-T} L^{-1} g``: the sum of
-    :func:`wide_min_norm` over every singular value, as the SVD would give it. False means only
+    cut off and ``W^+ g = W^T (W W^T)^{-1} g = W^T L^{-T} L^{-1} g`` (the sum of
+    :func:`wide_min_norm` over every singular value), refined once on its residual ``g - W x``
+    (Björck's corrected seminormal equations: ``W x = g`` to about ``eps cond`` instead of
+    ``eps cond^2``; tested against LAPACK). False means only
     "not proved": the SVD then decides, so the rank never depends on this shortcut. Interpreted,
     it is never proved (LAPACK's SVD is cheaper there than a Python elimination).
     """
@@ -216,8 +218,14 @@ def full_rank_min_norm(w: FloatArray, g: FloatArray, rtol: float, x: FloatArray)
         return False
     inverse = work[:, k:]
     xt = rmatvec(w, rmatvec(inverse, matvec(inverse, g)))  # W^T L^{-T} L^{-1} g
+    # one step of refinement on the residual (the corrected seminormal equations): the seminormal
+    # solution alone leaves a residual of eps cond^2 (1e-7 at cond 1e5), the refined one about eps cond
+    r = matvec(w, xt)
+    for i in range(k):
+        r[i] = g[i] - r[i]
+    dx = rmatvec(w, rmatvec(inverse, matvec(inverse, r)))
     for t in range(m):
-        x[t] = xt[t]
+        x[t] = xt[t] + dx[t]
     return True
 
 

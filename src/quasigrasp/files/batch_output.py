@@ -512,16 +512,26 @@ def _write_part(table: Any, path: str) -> None:
         writer.write_table(table)
 
 
-def _read_part(path: Path, columns: list[str] | None = None) -> Any:
-    """A part written by :func:`_write_part` (or a Parquet part of an earlier version)."""
+def _part_oks(path: Path) -> np.ndarray:
+    """The ``ok`` column of a part (memory-mapped: only that column's pages are read)."""
     import pyarrow as pa
     import pyarrow.parquet as pq
 
     if path.suffix == ".parquet":
-        return pq.read_table(path, columns=columns)
+        return pq.read_table(path, columns=["ok"]).column("ok").to_numpy(zero_copy_only=False)
+    with pa.memory_map(str(path)) as source:
+        return np.array(pa.ipc.open_file(source).read_all().column("ok").to_numpy(zero_copy_only=False))
+
+
+def _read_part(path: Path) -> Any:
+    """A part written by :func:`_write_part` (or a Parquet part of an earlier version), read whole."""
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    if path.suffix == ".parquet":
+        return pq.read_table(path)
     with pa.OSFile(str(path)) as source:
-        table = pa.ipc.open_file(source).read_all()
-    return table.select(columns) if columns is not None else table
+        return pa.ipc.open_file(source).read_all()
 
 
 class ParquetOutput:
@@ -588,7 +598,7 @@ class ParquetOutput:
             ok = start == done
             if ok:
                 try:
-                    oks = _read_part(path, ["ok"]).column("ok")
+                    oks = _part_oks(path)
                     ok = len(oks) == count
                 except Exception:
                     ok = False
@@ -598,7 +608,7 @@ class ParquetOutput:
                 continue
             kept.append(path)
             done += count
-            bad += count - int(oks.to_numpy(zero_copy_only=False).sum())
+            bad += count - int(oks.sum())
         return done, bad, kept
 
     def write(self, table: Any, count: int, start: int) -> None:
