@@ -52,7 +52,7 @@ from .core.motion import (
 from .core.motion import STATUS_NAMES as MOTION_STATUS_NAMES
 from .normalization import NormalizedArrays, normalize_arrays
 from .tolerances import DEFAULT_TOLERANCES, Tolerances
-from .validation import MAX_MAGNITUDE, GraspInputError
+from .validation import MAX_MAGNITUDE, GraspInputError, largest_magnitude
 
 __all__ = [
     "FIRST_ORDER_STABLE",
@@ -90,13 +90,6 @@ def _nchunks(nb: int, n_c: int) -> int:
     return max(1, min(nb, 1 if threads == 1 else 8 * threads))
 
 
-def _largest_magnitude(arr: FloatArray) -> float:
-    """``max |a_i|`` (0 when empty), NaN or inf when an entry is: numpy's max and min propagate NaN,
-    and their SIMD passes beat a compiled loop, whose NaN-aware maximum does not vectorise (22 µs
-    against 8 µs for the 18,750 numbers of 625 planar 10-contact W)."""
-    return max(float(arr.max()), -float(arr.min())) if arr.size else 0.0
-
-
 def _array(value: ArrayLike, field: str) -> FloatArray:
     """A real float array (any shape) or GraspInputError naming ``field``."""
     try:
@@ -109,7 +102,7 @@ def _array(value: ArrayLike, field: str) -> FloatArray:
     arr = np.asarray(arr, dtype=np.float64, order="C")  # writable and C-ordered: the compiled kernels' one type
     if not arr.flags.writeable:
         arr = arr.copy()
-    big = _largest_magnitude(arr)
+    big = largest_magnitude(arr)
     if not np.isfinite(big):
         raise GraspInputError(field, "contains non-finite numbers")
     if big > MAX_MAGNITUDE:
@@ -241,16 +234,17 @@ def _prepared(w: FloatArray, g: FloatArray, b: FloatArray, length: FloatArray
     return w, g, b, resolve_engine("auto"), length, np.full(w.shape[0], NUMERICAL_TROUBLE, dtype=np.int8)
 
 
-def predict_motion_prepared(w: FloatArray, g: FloatArray, b: FloatArray, length: FloatArray) -> MotionBatch:
+def _predict_motion_prepared(w: FloatArray, g: FloatArray, b: FloatArray, length: FloatArray) -> MotionBatch:
     """:func:`predict_motion_batch` (default tolerances, least-norm tie-break) of kernel inputs the
-    batch made itself (:func:`_prepared`: not checked again)."""
+    batch made itself (:func:`_prepared`: not checked again). Internal: only for those inputs (the
+    compiled kernels trust their shapes)."""
     return _predict_motion(*_prepared(w, g, b, length), DEFAULT_TOLERANCES, None)
 
 
-def closures_prepared(w: FloatArray, g: FloatArray, length: FloatArray
+def _closures_prepared(w: FloatArray, g: FloatArray, length: FloatArray
                       ) -> tuple[BoolArray, FloatArray, BoolArray, FloatArray]:
     """:func:`closures_batch` (default tolerances) of kernel inputs the batch made itself
-    (:func:`_prepared`: not checked again)."""
+    (:func:`_prepared`: not checked again). Internal, as :func:`_predict_motion_prepared`."""
     w, g, _, engine, length, status = _prepared(w, g, g, length)
     return _closures(w, g, engine, length, status, DEFAULT_TOLERANCES)
 

@@ -146,7 +146,7 @@ def test_over_size_grasps_reach_no_kernel(sized, tmp_path, monkeypatch) -> None:
     from quasigrasp.batch import records as batch_records
 
     seen: list[int] = []
-    for name in ("closures_batch", "closures_prepared"):  # (checked inputs, and the batch's own)
+    for name in ("closures_batch", "_closures_prepared"):  # (checked inputs, and the batch's own)
         kernel = getattr(batch_records.bk, name)
 
         def spy(w, *args, kernel=kernel, **kw):

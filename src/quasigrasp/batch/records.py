@@ -379,6 +379,14 @@ def _one_by_one(stack: _Stack | _Rows, sections: tuple[str, ...], out: dict[int,
             out[i] = error_result(i, exc)
 
 
+def _closures_checked(w: np.ndarray, g: np.ndarray, length: np.ndarray) -> tuple[np.ndarray, ...]:
+    return bk.closures_batch(w, g, length_scale=length)
+
+
+def _motion_checked(w: np.ndarray, g: np.ndarray, b: np.ndarray, length: np.ndarray) -> bk.MotionBatch:
+    return bk.predict_motion_batch(w, g, b, length_scale=length)
+
+
 def _fast_stack(stack: _Stack | _Rows, sections: tuple[str, ...], blocks: list[ResultBlock]) -> None:
     """One shape's grasps through the kernels the sections need: one more block of results (or an
     exception, and no block)."""
@@ -389,18 +397,9 @@ def _fast_stack(stack: _Stack | _Rows, sections: tuple[str, ...], blocks: list[R
     need_sfc = bool(want & {"strong_force_closure", "closure"})
     need_closure = need_fc and need_sfc
     block = ResultBlock(stack.all_index(), n_q, n_c, tuple(sections), bk.MOTION_STATUS_NAMES)
-    if stack.prepared:  # made here from checked columns: not checked again
-        def closures(w: np.ndarray, g: np.ndarray, length: np.ndarray) -> tuple[np.ndarray, ...]:
-            return bk.closures_prepared(w, g, length)
-
-        def motion_of(w: np.ndarray, g: np.ndarray, b: np.ndarray, length: np.ndarray) -> bk.MotionBatch:
-            return bk.predict_motion_prepared(w, g, b, length)
-    else:
-        def closures(w: np.ndarray, g: np.ndarray, length: np.ndarray) -> tuple[np.ndarray, ...]:
-            return bk.closures_batch(w, g, length_scale=length)
-
-        def motion_of(w: np.ndarray, g: np.ndarray, b: np.ndarray, length: np.ndarray) -> bk.MotionBatch:
-            return bk.predict_motion_batch(w, g, b, length_scale=length)
+    # made here from checked columns: not checked again
+    closures, motion_of = (bk._closures_prepared, bk._predict_motion_prepared) if stack.prepared else \
+        (_closures_checked, _motion_checked)
     if need_fc and need_sfc:  # one pass: Theorem 3 decides form closure first
         block.form_closure, block.measure, block.strong_force_closure, block.objective = closures(w, gx, length)
     elif need_fc:

@@ -39,6 +39,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from ..validation import largest_magnitude
+
 __all__ = ["FAST_BOUND", "ContactColumns", "RaggedColumns", "columns_from_records", "finish_groups"]
 
 FloatArray = NDArray[np.float64]
@@ -173,10 +175,6 @@ class RaggedColumns:
     def n_q(self) -> int:
         return 3 if self.dim == 2 else 6
 
-    def contact_rows(self) -> NDArray[np.int64]:
-        """The grasp of each contact (C,)."""
-        return np.repeat(np.arange(len(self), dtype=np.int64), self.n_c)
-
     def take(self, rows: NDArray[np.bool_]) -> RaggedColumns:
         """The grasps where ``rows`` (a mask) is True, as new columns (in order)."""
         contacts = np.repeat(rows, self.n_c)
@@ -198,7 +196,7 @@ class RaggedColumns:
 def numbers_ok(values: FloatArray, bound: float = FAST_BOUND) -> NDArray[np.bool_]:
     """Per row of ``values`` (B, ...): every entry finite with magnitude at most ``bound`` (nan fails)."""
     flat = values.reshape(values.shape[0], -1)
-    if not flat.shape[1] or max(float(flat.max()), -float(flat.min())) <= bound:  # all (NaN fails: max is NaN)
+    if not flat.shape[1] or largest_magnitude(flat) <= bound:  # all of them (NaN fails: it is NaN then)
         return np.ones(flat.shape[0], dtype=np.bool_)
     return (np.abs(flat) <= bound).all(axis=1)
 

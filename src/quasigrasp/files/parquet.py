@@ -480,7 +480,7 @@ def _contact_numbers(col: _Nested, rows: np.ndarray, n: np.ndarray, dim: int) ->
     return col.values[skip + np.arange(total)].reshape(-1, dim)
 
 
-def ragged_from_arrow(table: Any, start: int = 0, grasp_dict: Any = None) -> tuple[list[RaggedColumns], list[int]]:
+def ragged_from_arrow(table: Any, start: int = 0) -> tuple[list[RaggedColumns], list[int]]:
     """``(groups, slow)``: the rows of ``table`` (a pyarrow Table or RecordBatch of the grasp schema)
     that are certainly valid, as :class:`~quasigrasp.files.grasp_columns.RaggedColumns` (one per
     dimension, indices ``start + row``), and the rows that are not, for :func:`row_to_dict` and
@@ -527,9 +527,10 @@ def ragged_from_arrow(table: Any, start: int = 0, grasp_dict: Any = None) -> tup
     error_col = _column(table, "error")
     if error_col is not None and error_col.null_count < rows:
         ok &= ~_valid(error_col)
-    if grasp_dict is None:
-        def grasp_dict(row: int) -> dict[str, Any]:
-            return row_to_dict(table, row)
+
+    def grasp_dict(row: int) -> dict[str, Any]:
+        return row_to_dict(table, row)
+
     groups: list[RaggedColumns] = []
     slow = np.flatnonzero(~ok).tolist()
     for d in (2, 3):
