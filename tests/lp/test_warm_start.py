@@ -5,7 +5,9 @@ Each member is solved warm and cold (a fresh workspace), and by HiGHS: the same 
 the same objective (1e-7 relative) and a warm solution that is feasible to 1e-9. The families change
 costs only (the squeezable-support rounds, one cost per contact), bounds too (the old basis may be
 infeasible: phase 1 restores feasibility), or the matrix (the old basis refactorised for the new one,
-or, when it is singular there, a cold start).
+or, when it is singular there, a cold start). A warm start on the very matrix of the last solve
+(:func:`quasigrasp.core.lp.warm_start_same_matrix`) keeps the basis inverse instead of recomputing
+it: the same checks hold, over long chains, and where the caller's promise is broken.
 """
 
 from __future__ import annotations
@@ -30,19 +32,22 @@ def lp():  # the compiled core's LP call, its workspace and warm start
     return core_lp
 
 
-def _solve(core_lp, ws, c, a, rl, ru, cl, cu, warm: bool):
+def _solve(core_lp, ws, c, a, rl, ru, cl, cu, warm: bool | str):
     m, n = a.shape
     x, y, z = np.empty(n), np.empty(m), np.empty(n)
-    if warm:
+    if warm == "same":
+        core_lp.warm_start_same_matrix(ws)
+    elif warm:
         core_lp.warm_start(ws)
     st = core_lp.lp_solve(c, a, rl, ru, cl, cu, x, y, z, ws)
     return int(st), x
 
 
-def _check(core_lp, ws, c, a, rl, ru, cl, cu) -> int:
-    """Solve warm in ``ws`` and cold; compare with each other and with HiGHS. Returns the status."""
+def _check(core_lp, ws, c, a, rl, ru, cl, cu, warm: bool | str = True) -> int:
+    """Solve warm in ``ws`` (``warm="same"``: on the last solve's matrix) and cold; compare with each
+    other and with HiGHS. Returns the status."""
     m, n = a.shape
-    st_w, x_w = _solve(core_lp, ws, c, a, rl, ru, cl, cu, True)
+    st_w, x_w = _solve(core_lp, ws, c, a, rl, ru, cl, cu, warm)
     st_c, x_c = _solve(core_lp, core_lp.workspace(m, n), c, a, rl, ru, cl, cu, False)
     ref = solve_highs(LinearProgram(c, a, rl, ru, cl, cu))
     assert st_w == st_c == STATUS[ref.status]
@@ -116,3 +121,59 @@ def test_a_warm_start_of_another_shape_is_cold(lp) -> None:
     b = np.array([[1.0, 2.0, 3.0, 4.0]])
     assert _check(lp, ws, np.array([-1.0, 0.0, 0.0, 0.0]), b, np.zeros(1), np.ones(1), np.zeros(4),
                   np.full(4, np.inf)) == 0
+
+
+def test_same_matrix_families_keep_the_inverse(lp) -> None:
+    """Costs and bounds drawn again per member, on one matrix: the kept basis inverse gives each
+    member's answer (optimal, infeasible and unbounded members), as the refactorised one does."""
+    rng = np.random.default_rng(6)
+    seen = set()
+    for _ in range(200):
+        m, n = int(rng.integers(1, 7)), int(rng.integers(2, 13))
+        a = rng.normal(size=(m, n))
+        ws = lp.workspace(m, n)
+        for k in range(6):
+            c = rng.normal(size=n)
+            cl = np.where(rng.random(n) < 0.8, -rng.random(n), -np.inf)
+            cu = np.where(rng.random(n) < 0.8, rng.random(n) + 0.5, np.inf)
+            b = rng.normal(size=m)
+            eq = rng.random(m) < 0.7
+            rl = np.where(eq, b, b - rng.random(m))
+            ru = np.where(eq, b, np.where(rng.random(m) < 0.5, np.inf, b + rng.random(m)))
+            seen.add(_check(lp, ws, c, a, rl, ru, cl, cu, "same" if k else False))
+    assert seen == {0, 1, 2}
+
+
+def test_a_long_same_matrix_chain(lp) -> None:
+    """Sixty members of one family (the force ranges' shape: one cost per contact and sign, rows
+    fixed): the pivots since the last refactorisation carry over, so the inverse is still
+    refreshed every ``REFACTOR_EVERY`` pivots, and every member is right."""
+    rng = np.random.default_rng(7)
+    for _ in range(10):
+        m, n = 6, 14
+        a = rng.normal(size=(m, n))
+        rl = ru = a @ rng.random(n)  # feasible: c >= 0 with A c = rl
+        ws = lp.workspace(m, n)
+        for k in range(60):
+            c = np.zeros(n)
+            c[k % n] = 1.0 if (k // n) % 2 else -1.0
+            _check(lp, ws, c, a, rl, ru, np.zeros(n), np.full(n, 10.0), "same" if k else False)
+
+
+def test_a_broken_same_matrix_promise_is_still_right(lp) -> None:
+    """The caller says "same matrix" but changed it in place, or passes another one: a new array is
+    refactorised (its address differs), and a changed one fails the accuracy check before any
+    optimum is declared (then it is refactorised): the answers are still those of HiGHS."""
+    rng = np.random.default_rng(8)
+    for k in range(100):
+        m, n = 4, 9
+        a = rng.normal(size=(m, n))
+        ws = lp.workspace(m, n)
+        c, cl, cu = rng.normal(size=n), -np.ones(n), np.ones(n)
+        rl = ru = 0.1 * rng.normal(size=m)
+        _check(lp, ws, c, a, rl, ru, cl, cu, False)
+        if k % 2:
+            a[:, :] = rng.normal(size=(m, n))  # in place: the same address
+        else:
+            a = rng.normal(size=(m, n))
+        _check(lp, ws, rng.normal(size=n), a, rl, ru, cl, cu, "same")

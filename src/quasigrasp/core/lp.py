@@ -35,6 +35,7 @@ from ..lp._simplex import (
     simplex_floats,
     simplex_workspace,
     start_from_last_basis,
+    start_from_last_basis_same_matrix,
 )
 from ..tolerances import DEFAULT_TOLERANCES
 from .jit import interpreted, jit
@@ -61,6 +62,7 @@ __all__ = [
     "lp_solve_new",
     "spare",
     "warm_start",
+    "warm_start_same_matrix",
     "workspace",
 ]
 
@@ -150,6 +152,16 @@ def warm_start(ws: tuple[Any, ...]) -> None:
     has the same shape (a family of LPs that differ in costs or bounds); HiGHS, which solves each
     LP afresh, ignores it. The answer's rules do not change, only where the simplex starts."""
     start_from_last_basis(ws[0])
+
+
+@jit(inline=True)
+def warm_start_same_matrix(ws: tuple[Any, ...]) -> None:
+    """:func:`warm_start` for an LP on the very matrix (the same array, unchanged) of the last
+    :func:`lp_solve` in ``ws``: the simplex keeps that basis's inverse instead of recomputing it
+    (:func:`quasigrasp.lp._simplex.start_from_last_basis_same_matrix`). The families of the
+    closure and motion cores (the support's rounds, LP (37) after the box LP, the force ranges)
+    change only costs and bounds."""
+    start_from_last_basis_same_matrix(ws[0])
 
 
 @jit

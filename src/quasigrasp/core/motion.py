@@ -77,7 +77,7 @@ from .lp import (
     WS_Z,
     lp_solve,
     spare,
-    warm_start,
+    warm_start_same_matrix,
     workspace,
 )
 from .scaling import normalize_contacts, scale_problem, twist_to_physical
@@ -605,7 +605,7 @@ def force_ranges(w: FloatArray, g: FloatArray, b: FloatArray, value: float, tol_
         for sign in (1.0, -1.0):
             cost[i] = sign
             if i or sign < 0:
-                warm_start(ws)  # the last LP's basis: only the cost changed
+                warm_start_same_matrix(ws)  # the last LP's basis: only the cost changed
             st = lp_solve(cost, a, rl, ru, cl, cu, x, y, z, ws)
             if st == OPTIMAL:
                 if sign > 0:

@@ -19,6 +19,12 @@ their costs or bounds: the rounds of the squeezable support, one cost per contac
 instead at the last basis the workspace solved, refactorised for the new matrix; the
 nonbasic variables go to their new bounds, and the phase-1 costs of the loop restore
 feasibility if the new bounds broke it. A basis singular for the new matrix starts cold.
+When the caller's matrix is the very one the last LP was solved on
+(:func:`start_from_last_basis_same_matrix`), its ``B^{-1}`` is kept instead of recomputed (the
+Gauss-Jordan elimination was most of a warm start's cost: 0.37 us at m = 6, n = 12): it is only
+kept when the last solve ended optimal or infeasible (its ``B^{-1}`` then passed the accuracy check
+below) and the matrix is at the same address; it is checked again, as always, before the next LP's
+optimum is declared.
 
 ``B^{-1}`` is kept explicitly (m is tiny), updated by the product-form rank-one update and
 recomputed by Gauss-Jordan elimination with partial pivoting every ``REFACTOR_EVERY``
@@ -57,6 +63,7 @@ __all__ = [
     "solve_batch",
     "solve_one",
     "start_from_last_basis",
+    "start_from_last_basis_same_matrix",
     "warm_up",
 ]
 
@@ -91,9 +98,11 @@ _BASIC = 3
 
 
 #: entries of a workspace's integer array before the basis: its m_max and n_max, the warm-start
-#: request (:func:`start_from_last_basis`) and the shape (m, n) of the LP whose final basis the
-#: workspace holds (-1: none)
-_HEADER = 5
+#: request (:func:`start_from_last_basis`: 1; :func:`start_from_last_basis_same_matrix`: 2), the
+#: shape (m, n) of the LP whose final basis the workspace holds (-1: none), whether that basis's
+#: ``B^{-1}`` is accurate (1: the solve ended optimal or infeasible), the pivots since it was last
+#: refactorised, and the address of the matrix it was solved on
+_HEADER = 8
 
 
 @jit
@@ -109,6 +118,9 @@ def simplex_workspace(m_max: int, n_max: int, extra: int = 0) -> tuple[np.ndarra
     iw[2] = 0
     iw[3] = -1
     iw[4] = -1
+    iw[5] = 0
+    iw[6] = 0
+    iw[7] = 0
     return iw, np.empty(simplex_floats(m_max, n_max) + extra)
 
 
@@ -141,6 +153,15 @@ def start_from_last_basis(iw: np.ndarray) -> None:
     had the same shape; else it starts cold): a warm start. Only the start changes, not the
     answer's rules: the next LP is solved to the same tolerances."""
     iw[2] = 1
+
+
+@jit(inline=True)
+def start_from_last_basis_same_matrix(iw: np.ndarray) -> None:
+    """:func:`start_from_last_basis` for an LP on the very matrix of the last solve (the same
+    array, unchanged: only costs and bounds differ): its basis inverse is kept, not recomputed,
+    when it is still accurate (see the module docstring); otherwise this is
+    :func:`start_from_last_basis`."""
+    iw[2] = 2
 
 
 @jit(inline=True)
@@ -286,7 +307,17 @@ def _ratio(v: float, lo: float, up: float, dlt: float, phase1: bool, slack: floa
 def _singular(iw: np.ndarray, it: int) -> tuple[int, int]:
     """``(SINGULAR, it)``, the workspace's basis marked unusable for a warm start."""
     iw[3] = -1
+    iw[5] = 0
     return SINGULAR, it
+
+
+@jit(inline=True)
+def _kept(iw: np.ndarray, status: int, it: int, since_refactor: int) -> tuple[int, int]:
+    """``(status, it)`` of an LP whose ``B^{-1}`` passed the accuracy check (optimal or infeasible):
+    marked reusable by a warm start on the same matrix, with the pivots since its refactorisation."""
+    iw[5] = 1
+    iw[6] = since_refactor
+    return status, it
 
 
 @jit(inline=True)
@@ -305,7 +336,10 @@ def _core(
     m, n = A.shape
     nt = n + m
     o_head, o_state, o_lo, o_up, o_val, o_cost, o_binv, _o_work, o_cb, o_y, o_alpha, _o_rhs, o_dj = _offsets(iw)
-    warm = iw[2] == 1 and iw[3] == m and iw[4] == n
+    request = iw[2]
+    warm = request >= 1 and iw[3] == m and iw[4] == n
+    address = A.ctypes.data
+    keep = warm and request == 2 and iw[5] == 1 and iw[7] == address  # B^{-1} of this matrix, accurate
     iw[2] = 0
     for j in range(n):
         x_out[j] = np.nan
@@ -348,7 +382,8 @@ def _core(
             else:
                 iw[o_state + j] = _FREE
                 fw[o_val + j] = 0.0
-        warm = _refactor(A, iw, fw)
+        if not keep:
+            warm = _refactor(A, iw, fw)
     if not warm:  # the all-logical basis, every structural at a finite bound (or 0 if free)
         for j in range(n):
             if cl[j] > -np.inf:
@@ -368,10 +403,12 @@ def _core(
             fw[o_binv + i * m + i] = -1.0
     iw[3] = m  # the workspace now holds a basis of an LP of this shape
     iw[4] = n
+    iw[5] = 0  # (its B^{-1} reusable again only once this solve ends optimal or infeasible)
+    iw[7] = address
     _basic_values(A, iw, fw)
     tol_d2 = TOL_DUAL * (1.0 + cmax)
-    fresh = True
-    since_refactor = 0
+    fresh = not keep  # a kept B^{-1} is checked again before an optimum is declared
+    since_refactor = iw[6] if keep else 0
     degenerate = 0
     it = 0
     while True:
@@ -465,7 +502,7 @@ def _core(
                 since_refactor = 0
                 continue
             if phase1:
-                return INFEASIBLE, it
+                return _kept(iw, INFEASIBLE, it, since_refactor)
             break
         if it >= max_iter:
             return ITERATION_LIMIT, it
@@ -603,7 +640,7 @@ def _core(
         if st == _FREE or (wrong and fw[o_lo + j] < fw[o_up + j]):
             d = 0.0
         z_out[j] = d
-    return OPTIMAL, it
+    return _kept(iw, OPTIMAL, it, since_refactor)
 
 
 @jit
