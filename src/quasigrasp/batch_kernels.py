@@ -383,12 +383,13 @@ def _closures(w: FloatArray, gv: FloatArray, engine: str, length: FloatArray, st
     if trouble.size:
         run = interpreted(core_closure.strong_force_record)
         ws = interpreted(workspace)(n_c + n_q + 1, 2 * n_c + n_q + 1)
+        scratch = interpreted(core_closure.closure_scratch)(n_q, n_c)
         c_row, c_null = np.empty(n_c), np.empty(n_c)
         support = np.empty(n_c, dtype=np.bool_)
         flags = np.empty(4, dtype=np.bool_)
         for i in trouble:
-            status[i], objective[i], measure[i] = run(w[i], gv[i], float(length[i]), tols, ws, c_row, support,
-                                                      c_null, flags)
+            status[i], objective[i], measure[i] = run(w[i], gv[i], float(length[i]), tols, ws, scratch, c_row,
+                                                      support, c_null, flags)
             sfc[i] = flags[core_closure.FLAG_STRONG]
             closed[i] = flags[core_closure.FLAG_FORM_CLOSURE]
     return closed, measure, sfc, objective

@@ -207,8 +207,9 @@ def test_full_rank_shortcut_takes_the_usual_grasp() -> None:
 @pytest.mark.skipif(not HAVE_NUMBA, reason="the shortcut runs compiled only (interpreted, LAPACK decides)")
 @pytest.mark.parametrize("cond", [1e2, 1e4, 1e5, 1e6])
 def test_full_rank_shortcut_solves_the_equilibrium(cond: float) -> None:
-    """``W x = g`` from the shortcut's x, refined once: to about eps cond, far below the 1e-7 of
-    Theorem 3's equilibrium test up to cond 1e6 (the seminormal solution alone: eps cond^2, 1e-7 at
+    """``W x = g`` from the shortcut's x (the QR factorisation's least-norm solution): to about eps
+    cond, far below the 1e-7 of Theorem 3's equilibrium test up to cond 1e6 (the seminormal
+    solution alone: eps cond^2, 1e-7 at
     cond 1e5)."""
     rng = np.random.default_rng(int(cond))
     worst = 0.0
@@ -225,3 +226,46 @@ def test_full_rank_shortcut_solves_the_equilibrium(cond: float) -> None:
         worst = max(worst, float(np.abs(w @ x - g).max()))
         np.testing.assert_allclose(x, np.linalg.pinv(w) @ g, rtol=0, atol=1e-9 * max(1.0, np.abs(x).max()))
     assert worst <= 50.0 * 2.2e-16 * cond, worst  # measured: 5e-15, 1e-12, 1.3e-11, 1e-10
+
+
+@pytest.mark.skipif(not HAVE_NUMBA, reason="the proof runs compiled only (interpreted, LAPACK decides)")
+@settings(max_examples=2000, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1), rtol=st.sampled_from([1e-9, 1e-7, 1e-6, 1e-3]))
+def test_gram_proof_agrees_with_lapack(seed: int, rtol: float) -> None:
+    """:func:`~quasigrasp.core.linalg.gram_full_rank_proved` (the Cholesky factor of the Gram matrix,
+    then :func:`~quasigrasp.core.linalg.lower_proved`) proves full rank only where LAPACK's singular
+    values give it, wide or tall; it never proves an rtol below the Gram matrix's resolution (at
+    1e-9 it would prove a condition number of 1e16); and it never misses a well-conditioned matrix
+    (the motion core's usual W, rtol 1e-6, then takes no SVD)."""
+    w, _ = _wide(seed)
+    if seed % 2:
+        w = np.ascontiguousarray(w.T)
+    s = np.linalg.svd(w, compute_uv=False)
+    proved = linalg.gram_full_rank_proved(w, rtol)
+    k, n = min(w.shape), max(w.shape)
+    if rtol * rtol <= 2.0 * k * n * 2.220446049250313e-16:
+        assert not proved
+    if proved:
+        assert s[-1] > rtol * s[0]
+    if rtol >= 1e-6 and s[-1] > 0 and s[0] / s[-1] < 1.0 / (4.0 * k * rtol):
+        assert proved
+
+
+@pytest.mark.skipif(not HAVE_NUMBA, reason="compiled only")
+def test_lower_proved_on_triangles() -> None:
+    """The triangular proof against LAPACK on lower triangles of chosen conditioning (1 to 1e14),
+    the entries above the diagonal ignored: proved only where sigma_min > rtol sigma_max, and
+    always where the condition number is well inside the test's factor 2 k."""
+    rng = np.random.default_rng(9)
+    for _ in range(3000):
+        k = int(rng.choice([1, 2, 3, 6]))
+        low = np.tril(rng.standard_normal((k, k)))
+        low[np.diag_indices(k)] = np.sign(rng.standard_normal(k)) * 10.0 ** -rng.uniform(0.0, 14.0, size=k)
+        junk = low + np.triu(rng.standard_normal((k, k)), 1)  # ignored by the proof
+        s = np.linalg.svd(low, compute_uv=False)
+        rtol = float(rng.choice([1e-9, 1e-6]))
+        proved = linalg.lower_proved(junk, k, rtol, np.empty((k, k)))
+        if proved:
+            assert s[-1] > rtol * s[0]
+        if s[-1] > 1e-10 * s[0] and s[0] / s[-1] < 1.0 / (4.0 * k * rtol):
+            assert proved

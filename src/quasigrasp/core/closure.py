@@ -21,7 +21,7 @@ from numpy.typing import NDArray
 from ..tolerances import DEFAULT_TOLERANCES, EQUILIBRIUM, FEASIBILITY, NO_LENGTH, PINV_CUTOFF, POSITIVE, RANK
 from .jit import borrowed, interpreted, jit, prange
 from .linalg import (
-    full_rank_min_norm,
+    full_rank_min_norm_into,
     lstsq_min_norm,
     matvec,
     null_space_basis,
@@ -38,13 +38,16 @@ from .lp import (
     lp_buffers,
     lp_solve,
     lp_solve_new,
-    warm_start,
+    warm_start_same_matrix,
     workspace,
 )
 from .scaling import scale_problem
 
 __all__ = [
     "LARGE_N_C",
+    "closure_rank_and_min_norm",
+    "closure_rank_and_min_norm_into",
+    "closure_scratch",
     "closure_workspace",
     "form_closure_batch",
     "form_closure_box",
@@ -146,19 +149,45 @@ def closure_min_norm(w: FloatArray, g: FloatArray, cutoff: float) -> FloatArray:
 
 @jit
 def closure_rank_and_min_norm(w: FloatArray, g: FloatArray, rtol: float, cutoff: float) -> tuple[int, FloatArray]:
-    """``(closure_rank(w, rtol), closure_min_norm(w, g, cutoff))`` from one SVD of W's rows when
-    W is wide (n_q < n_c <= :data:`LARGE_N_C`, a grasp's usual shape), where both take the same."""
+    """``(closure_rank(w, rtol), closure_min_norm(w, g, cutoff))`` (:func:`closure_rank_and_min_norm_into`
+    with buffers of its own)."""
+    n_q, n_c = w.shape
+    x = np.empty(n_c)
+    rank = closure_rank_and_min_norm_into(w, g, rtol, cutoff, x, np.empty((n_q, n_c)), np.empty((n_q, n_c)),
+                                          np.empty(n_q), np.empty((n_q, n_q)))
+    return rank, x
+
+
+@jit
+def closure_rank_and_min_norm_into(w: FloatArray, g: FloatArray, rtol: float, cutoff: float, x: FloatArray,
+                                   work: FloatArray, vecs: FloatArray, betas: FloatArray, inv: FloatArray) -> int:
+    """``closure_rank(w, rtol)``, and ``closure_min_norm(w, g, cutoff)`` into ``x``, from one
+    factorisation of W's rows when W is wide (n_q < n_c <= :data:`LARGE_N_C`, a grasp's usual
+    shape), where both take the same; ``work, vecs, betas, inv``: the buffers of
+    :func:`~quasigrasp.core.linalg.full_rank_min_norm_into` (:func:`closure_scratch`)."""
     n_q, n_c = w.shape
     if n_q < n_c <= LARGE_N_C:
         # full rank proved without the SVD (the usual grasp): every singular value kept (the
         # proof's bound is the larger of the rank's and the cut-off's), the same x
-        x = np.empty(n_c)
-        if full_rank_min_norm(w, g, max(rtol, cutoff if cutoff > 0.0 else _EPS * n_c), x):
-            return n_q, x
+        if full_rank_min_norm_into(w, g, max(rtol, cutoff if cutoff > 0.0 else _EPS * n_c), x, work, vecs, betas,
+                                   inv):
+            return n_q
         vm = np.empty((n_q, n_q))
         sm = svd_rows(w, vm)
-        return rank_of_singular_values(sm, rtol), wide_min_norm(w, g, cutoff, sm, vm)
-    return closure_rank(w, rtol), closure_min_norm(w, g, cutoff)
+        x[:] = wide_min_norm(w, g, cutoff, sm, vm)
+        return rank_of_singular_values(sm, rtol)
+    x[:] = closure_min_norm(w, g, cutoff)
+    return closure_rank(w, rtol)
+
+
+@jit
+def closure_scratch(n_q: int, n_c: int) -> tuple[Any, ...]:
+    """The arrays one grasp of the strong force closure core works in, allocated once per batch
+    chunk (and borrowed, :func:`strong_force_chunk`: no allocation and no reference counts per grasp):
+    ``(W_n, g_n, row scales, [W_n, W_n 1], W_n^+ g_n, and the buffers of
+    :func:`~quasigrasp.core.linalg.full_rank_min_norm_into`: k x m, k x m, k, k x k)``."""
+    return (np.empty((n_q, n_c)), np.empty(n_q), np.empty(n_q), np.empty((n_q, n_c + 1)), np.empty(n_c),
+            np.empty((n_q, n_c)), np.empty((n_q, n_c)), np.empty(n_q), np.empty((n_q, n_q)))
 
 
 @jit
@@ -218,7 +247,7 @@ def squeezable_rounds(a: FloatArray, tol_pos: float, ws: tuple[Any, ...], suppor
         if remaining == 0:
             return OPTIMAL
         if warm:
-            warm_start(ws)
+            warm_start_same_matrix(ws)
         st = lp_solve(cost, a, zero, zero, lo, hi, x, y, z, ws)
         if st != OPTIMAL:
             return st
@@ -556,8 +585,8 @@ FLAG_FORM_CLOSURE, FLAG_EQUILIBRIUM, FLAG_LP_FEASIBLE, FLAG_STRONG = range(4)
 
 @jit
 def strong_force_one(w: FloatArray, g: FloatArray, force_scale: float, tols: FloatArray, ws: tuple[Any, ...],
-                     c_row: FloatArray, support: BoolArray, c_null: FloatArray, flags: BoolArray
-                     ) -> tuple[int, float, float]:
+                     scratch: tuple[Any, ...], c_row: FloatArray, support: BoolArray, c_null: FloatArray,
+                     flags: BoolArray) -> tuple[int, float, float]:
     """Theorem 3 and the LP (37) of one normalised grasp; ``(status, objective, d)``, d the
     form-closure measure of :func:`form_closure_box` (0 without form closure), which it decides
     first: the batch asks for both and gets them from one call.
@@ -567,13 +596,15 @@ def strong_force_one(w: FloatArray, g: FloatArray, force_scale: float, tols: Flo
     ``max 1^T c_null  s.t.  W c_null = 0,  max(0, -F c_row) <= c_null <= 1``, which takes c_row
     in the grasp's units (``F`` the force scale; a large g_ext can make it infeasible: then
     ``flags[FLAG_LP_FEASIBLE]`` is False and the objective NaN, while Theorem 3 still decides);
-    ``flags`` also say form closure, equilibrium and strong force closure.
+    ``flags`` also say form closure, equilibrium and strong force closure. ``scratch``: from
+    :func:`closure_scratch` (its last six arrays are used here).
     """
     n_q, n_c = w.shape
+    _, _, _, a, x, work, vecs, betas, inv = scratch
     for k in range(flags.size):
         flags[k] = False
-    rank, x = closure_rank_and_min_norm(w, g, tols[RANK], tols[PINV_CUTOFF])
-    a = box_matrix(w)
+    rank = closure_rank_and_min_norm_into(w, g, tols[RANK], tols[PINV_CUTOFF], x, work, vecs, betas, inv)
+    with_row_sums_into(w, a, 0)  # [W, W 1] (box_matrix)
     st, closed, d, _ = form_closure_of(a, w, tols, ws, support, True, False, c_null, rank)
     if st != OPTIMAL:
         return st, np.nan, np.nan
@@ -604,7 +635,7 @@ def strong_force_one(w: FloatArray, g: FloatArray, force_scale: float, tols: Flo
     c37[n_c], lo[n_c], hi[n_c] = 0.0, 0.0, 0.0
     for k in range(n_q):
         z0[k] = 0.0
-    warm_start(ws)
+    warm_start_same_matrix(ws)
     st37 = lp_solve(c37, a, z0, z0, lo, hi, x37, y37, z37, ws)
     for j in range(n_c):  # within the simplex's primal tolerance of its bounds: on them (NaN stays NaN)
         c_null[j] = min(max(x37[j], lo[j]), hi[j]) if st37 == OPTIMAL else x37[j]
@@ -656,7 +687,7 @@ def max_null_intensities(w: FloatArray, out: FloatArray) -> int:
     for i in range(n_c):
         cost[i] = -1.0
         if i:
-            warm_start(ws)  # the last contact's basis: only the cost changed
+            warm_start_same_matrix(ws)  # the last contact's basis: only the cost changed
         st = lp_solve(cost, wc, zero, zero, lo, hi, x, y, z, ws)
         cost[i] = 0.0
         if st != OPTIMAL:
@@ -668,10 +699,10 @@ def max_null_intensities(w: FloatArray, out: FloatArray) -> int:
 @jit
 def strong_force_single(w: FloatArray, g: FloatArray, force_scale: float, tols: FloatArray, c_row: FloatArray,
                         support: BoolArray, c_null: FloatArray, flags: BoolArray) -> tuple[int, float, float]:
-    """:func:`strong_force_one` with its own workspace."""
+    """:func:`strong_force_one` with its own workspace and scratch."""
     n_q, n_c = w.shape
-    return strong_force_one(w, g, force_scale, tols, closure_workspace(n_q, n_c), c_row, support,
-                            c_null, flags)
+    return strong_force_one(w, g, force_scale, tols, closure_workspace(n_q, n_c), closure_scratch(n_q, n_c), c_row,
+                            support, c_null, flags)
 
 
 @jit
@@ -727,16 +758,14 @@ def form_closure_chunk(w: FloatArray, length: FloatArray, tols: FloatArray, firs
 
 @jit
 def strong_force_record(w: FloatArray, g: FloatArray, length: float, tols: FloatArray, ws: tuple[Any, ...],
-                        c_row: FloatArray, support: BoolArray, c_null: FloatArray, flags: BoolArray
-                        ) -> tuple[int, float, float]:
-    """One grasp of :func:`strong_force_batch` from its *physical* W and g: normalise, then
-    :func:`strong_force_one`; ``(status, objective, d)``, the flags in ``flags``."""
-    n_q, n_c = w.shape
-    wn = np.empty((n_q, n_c))
-    gn = np.empty(n_q)
-    rows = np.empty(n_q)
-    _, force, _ = scale_problem(w, g, np.zeros(0), length, tols[NO_LENGTH], wn, gn, np.empty(0), rows)
-    return strong_force_one(wn, gn, force, tols, ws, c_row, support, c_null, flags)
+                        scratch: tuple[Any, ...], c_row: FloatArray, support: BoolArray, c_null: FloatArray,
+                        flags: BoolArray) -> tuple[int, float, float]:
+    """One grasp of :func:`strong_force_batch` from its *physical* W and g: normalise (into the
+    first three arrays of ``scratch``, :func:`closure_scratch`), then :func:`strong_force_one`;
+    ``(status, objective, d)``, the flags in ``flags``."""
+    wn, gn, rows = scratch[0], scratch[1], scratch[2]
+    _, force, _ = scale_problem(w, g, g[:0], length, tols[NO_LENGTH], wn, gn, rows[:0], rows)  # (no b)
+    return strong_force_one(wn, gn, force, tols, ws, scratch, c_row, support, c_null, flags)
 
 
 @jit(parallel=True)
@@ -748,19 +777,20 @@ def strong_force_batch(w: FloatArray, g: FloatArray, length: FloatArray, tols: F
     _, n_q, n_c = w.shape
     for ch in prange(nchunks):
         ws = closure_workspace(n_q, n_c)
+        scratch = closure_scratch(n_q, n_c)
         support = np.empty(n_c, dtype=np.bool_)
         c_row = np.empty(n_c)
         c_null = np.empty(n_c)
         flags = np.empty(4, dtype=np.bool_)
-        strong_force_chunk(w, g, length, tols, ch, nchunks, ws, c_row, support, c_null, flags, status, sfc, objective,
-                           closed, measure)
+        strong_force_chunk(w, g, length, tols, ch, nchunks, ws, scratch, c_row, support, c_null, flags, status, sfc,
+                           objective, closed, measure)
 
 
 @jit
 def strong_force_chunk(w: FloatArray, g: FloatArray, length: FloatArray, tols: FloatArray, first: int, step: int,
-                       ws: tuple[Any, ...], c_row: FloatArray, support: BoolArray, c_null: FloatArray,
-                       flags: BoolArray, status: NDArray[np.int8], sfc: BoolArray, objective: FloatArray,
-                       closed: BoolArray, measure: FloatArray) -> None:
+                       ws: tuple[Any, ...], scratch: tuple[Any, ...], c_row: FloatArray, support: BoolArray,
+                       c_null: FloatArray, flags: BoolArray, status: NDArray[np.int8], sfc: BoolArray,
+                       objective: FloatArray, closed: BoolArray, measure: FloatArray) -> None:
     """The grasps ``first, first + step, ...`` of :func:`strong_force_batch` in one workspace, every
     array borrowed (:func:`quasigrasp.core.jit.borrowed`: no reference counts per grasp; they are
     this call's arguments, alive until it returns)."""
@@ -770,8 +800,11 @@ def strong_force_chunk(w: FloatArray, g: FloatArray, length: FloatArray, tols: F
     status, sfc, objective = borrowed(status), borrowed(sfc), borrowed(objective)
     closed, measure = borrowed(closed), borrowed(measure)
     ws = (borrowed(ws[0]), borrowed(ws[1]))
+    s0, s1, s2, s3, s4, s5, s6, s7, s8 = scratch
+    scratch = (borrowed(s0), borrowed(s1), borrowed(s2), borrowed(s3), borrowed(s4), borrowed(s5), borrowed(s6),
+               borrowed(s7), borrowed(s8))
     for i in range(first, nb, step):
-        st, o, d = strong_force_record(w[i], g[i], length[i], tols, ws, c_row, support, c_null, flags)
+        st, o, d = strong_force_record(w[i], g[i], length[i], tols, ws, scratch, c_row, support, c_null, flags)
         status[i] = st
         sfc[i] = flags[FLAG_STRONG]
         objective[i] = o

@@ -30,17 +30,20 @@ from .jit import interpreted, jit
 __all__ = [
     "conditioning_class",
     "full_rank_min_norm",
+    "full_rank_min_norm_into",
     "full_rank_proved",
     "gram_full_rank_proved",
     "interpreted",
     "least_distance",
     "least_norm_on_face",
     "lower_factor",
+    "lower_proved",
     "lstsq_min_norm",
     "nnls",
     "null_space_basis",
     "numerical_rank",
     "proved_by_inverse",
+    "reflect_rows_into",
     "row_norms",
     "rows_full_rank_proved",
     "rows_into",
@@ -143,20 +146,18 @@ def svd_rows(x: FloatArray, vt: FloatArray) -> FloatArray:
 
 
 @jit(inline=True)
-def lower_factor(x: FloatArray) -> FloatArray:
-    """The k x k lower-triangular L with ``L L^T = x x^T`` for a wide ``x`` (k x m, m > k), by
-    Householder reflections from the right: ``x = [L 0] H_1 .. H_k`` (:func:`svd_rows` starts
-    from it; its singular values are those of ``x``).
-
-    >>> x = np.array([[1.0, 0.0, 1.0], [0.0, 2.0, 0.0]])
-    >>> low = interpreted(lower_factor)(x)
-    >>> bool(np.allclose(low @ low.T, x @ x.T)), float(low[0, 1])
-    (True, 0.0)
-    """
+def reflect_rows_into(x: FloatArray, work: FloatArray, vecs: FloatArray, betas: FloatArray) -> None:
+    """Householder reflections from the right, ``x H_1 .. H_k = [L 0]``, for a wide ``x`` (k x m,
+    m > k): ``work`` (k x m) receives ``x H_1 .. H_k``, whose first k columns hold L in their lower
+    triangle (the entries above it are roundoff, not L); ``H_j = I - betas[j] v v^T`` with v the
+    first ``m - j`` entries of ``vecs[j]`` on the coordinates ``j ..`` (``betas[j] = 0``: no
+    reflection). So ``x = [L 0] H_k .. H_1``, and L has the singular values of x."""
     k, m = x.shape
-    work = x.copy()
-    v = np.empty(m)  # the reflection's vector (its first m - j entries at column j)
+    for r in range(k):
+        for i in range(m):
+            work[r, i] = x[r, i]
     for j in range(k):
+        betas[j] = 0.0
         norm = 0.0
         for i in range(j, m):
             norm += work[j, i] * work[j, i]
@@ -166,20 +167,38 @@ def lower_factor(x: FloatArray) -> FloatArray:
         alpha = -norm if work[j, j] >= 0.0 else norm
         size = m - j
         for i in range(size):
-            v[i] = work[j, j + i]
-        v[0] -= alpha
+            vecs[j, i] = work[j, j + i]
+        vecs[j, 0] -= alpha
         vv = 0.0
         for i in range(size):
-            vv += v[i] * v[i]
+            vv += vecs[j, i] * vecs[j, i]
         if vv == 0.0:
             continue
+        beta = 2.0 / vv
+        betas[j] = beta
         for r in range(j, k):
             f = 0.0
             for i in range(size):
-                f += work[r, j + i] * v[i]
-            f *= 2.0 / vv
+                f += work[r, j + i] * vecs[j, i]
+            f *= beta
             for i in range(size):
-                work[r, j + i] -= f * v[i]
+                work[r, j + i] -= f * vecs[j, i]
+
+
+@jit(inline=True)
+def lower_factor(x: FloatArray) -> FloatArray:
+    """The k x k lower-triangular L with ``L L^T = x x^T`` for a wide ``x`` (k x m, m > k), by
+    Householder reflections from the right: ``x = [L 0] H_k .. H_1`` (:func:`reflect_rows_into`;
+    :func:`svd_rows` starts from it; its singular values are those of ``x``).
+
+    >>> x = np.array([[1.0, 0.0, 1.0], [0.0, 2.0, 0.0]])
+    >>> low = interpreted(lower_factor)(x)
+    >>> bool(np.allclose(low @ low.T, x @ x.T)), float(low[0, 1])
+    (True, 0.0)
+    """
+    k, m = x.shape
+    work = np.empty((k, m))
+    reflect_rows_into(x, work, np.empty((k, m)), np.empty(k))
     y = np.zeros((k, k))
     for r in range(k):
         for i in range(r + 1):
@@ -187,45 +206,88 @@ def lower_factor(x: FloatArray) -> FloatArray:
     return y
 
 
-def full_rank_min_norm_unproved(w: FloatArray, g: FloatArray, rtol: float, x: FloatArray) -> bool:
-    """:func:`full_rank_min_norm` interpreted: never proved, so LAPACK's SVD decides (as
+@jit(inline=True)
+def lower_proved(low: FloatArray, k: int, rtol: float, inv: FloatArray) -> bool:
+    """Is the lower triangle of ``low[:k, :k]`` (a triangular L; the entries above it are ignored)
+    proved to have every singular value above ``rtol * sigma_max``? The test of
+    :func:`full_rank_proved`, ``||L||_F ||L^-1||_F < 1 / (2 rtol)``, with ``L^-1`` (into the lower
+    triangle of ``inv``) by substitution: no pivoting, a sixth of the Gauss-Jordan elimination's
+    work, and as accurate (relative error about ``k cond eps`` either way, far inside the factor 2).
+
+    >>> bool(interpreted(lower_proved)(np.array([[2.0, 0.0], [1.0, 1.0]]), 2, 1e-9, np.empty((2, 2))))
+    True
+    """
+    norm_a = 0.0
+    for i in range(k):
+        if low[i, i] == 0.0:
+            return False
+        for t in range(i + 1):
+            norm_a += low[i, t] * low[i, t]
+    norm_inv = 0.0
+    for j in range(k):
+        inv[j, j] = 1.0 / low[j, j]
+        norm_inv += inv[j, j] * inv[j, j]
+        for i in range(j + 1, k):
+            s = 0.0
+            for t in range(j, i):
+                s += low[i, t] * inv[t, j]
+            inv[i, j] = -s / low[i, i]
+            norm_inv += inv[i, j] * inv[i, j]
+    return np.sqrt(norm_a * norm_inv) * 2.0 * rtol < 1.0
+
+
+def full_rank_min_norm_unproved(w: FloatArray, g: FloatArray, rtol: float, x: FloatArray, work: FloatArray,
+                                vecs: FloatArray, betas: FloatArray, inv: FloatArray) -> bool:
+    """:func:`full_rank_min_norm_into` interpreted: never proved, so LAPACK's SVD decides (as
     :func:`full_rank_proved_by_svd`)."""
     return False
 
 
-@jit(library=full_rank_min_norm_unproved)
+@jit
 def full_rank_min_norm(w: FloatArray, g: FloatArray, rtol: float, x: FloatArray) -> bool:
+    """:func:`full_rank_min_norm_into` with buffers of its own (compiled; interpreted it is never
+    proved: LAPACK decides)."""
+    k, m = w.shape
+    return full_rank_min_norm_into(w, g, rtol, x, np.empty((k, m)), np.empty((k, m)), np.empty(k), np.empty((k, k)))
+
+
+@jit(library=full_rank_min_norm_unproved)
+def full_rank_min_norm_into(w: FloatArray, g: FloatArray, rtol: float, x: FloatArray, work: FloatArray,
+                            vecs: FloatArray, betas: FloatArray, inv: FloatArray) -> bool:
     """Is the wide W (k x m, k < m) proved to have full row rank, every singular value above
     ``rtol * sigma_max``, without an SVD? Then ``x = W^+ g`` and True.
 
-    W's singular values are those of its triangular factor L (:func:`lower_factor`,
-    ``W W^T = L L^T``), and :func:`proved_by_inverse` proves them above ``rtol * sigma_max`` from
-    L and its inverse (a k x k elimination, a fifth of the Jacobi sweeps' cost). Then nothing is
-    cut off and ``W^+ g = W^T (W W^T)^{-1} g = W^T L^{-T} L^{-1} g`` (the sum of
-    :func:`wide_min_norm` over every singular value), refined once on its residual ``g - W x``
-    (Björck's corrected seminormal equations: ``W x = g`` to about ``eps cond`` instead of
-    ``eps cond^2``; tested against LAPACK). False means only
-    "not proved": the SVD then decides, so the rank never depends on this shortcut. Interpreted,
-    it is never proved (LAPACK's SVD is cheaper there than a Python elimination).
+    W's singular values are those of its triangular factor L (``W = [L 0] Q`` with Q orthogonal, by
+    Householder reflections: :func:`reflect_rows_into`), and :func:`lower_proved` proves them above
+    ``rtol * sigma_max`` from L and its inverse (a k x k substitution). Then nothing is cut off and
+    ``W^+ g = Q^T [L^-1 g; 0]`` (the sum of :func:`wide_min_norm` over every singular value): the
+    least-norm solution by the QR factorisation, backward stable (``W x = g`` to about ``eps cond``;
+    tested against LAPACK). False means only "not proved": the SVD then decides, so the rank never
+    depends on this shortcut. Interpreted, it is never proved (LAPACK's SVD is cheaper there than
+    Python loops). The buffers (the batch's, allocated once a chunk): ``work`` and ``vecs`` k x m,
+    ``betas`` k, ``inv`` k x k.
     """
     k, m = w.shape
-    low = lower_factor(w)
-    work = np.empty((k, 2 * k))
-    for i in range(k):
-        for j in range(k):
-            work[i, j] = low[i, j]
-    if not proved_by_inverse(work, k, rtol):
+    reflect_rows_into(w, work, vecs, betas)
+    if not lower_proved(work, k, rtol, inv):
         return False
-    inverse = work[:, k:]
-    xt = rmatvec(w, rmatvec(inverse, matvec(inverse, g)))  # W^T L^{-T} L^{-1} g
-    # one step of refinement on the residual (the corrected seminormal equations): the seminormal
-    # solution alone leaves a residual of eps cond^2 (1e-7 at cond 1e5), the refined one about eps cond
-    r = matvec(w, xt)
-    for i in range(k):
-        r[i] = g[i] - r[i]
-    dx = rmatvec(w, rmatvec(inverse, matvec(inverse, r)))
-    for t in range(m):
-        x[t] = xt[t] + dx[t]
+    for i in range(k):  # [L^-1 g; 0] by forward substitution
+        s = g[i]
+        for t in range(i):
+            s -= work[i, t] * x[t]
+        x[i] = s / work[i, i]
+    for t in range(k, m):
+        x[t] = 0.0
+    for j in range(k - 1, -1, -1):  # Q^T = H_1 .. H_k, the last reflection first
+        beta = betas[j]
+        if beta == 0.0:
+            continue
+        f = 0.0
+        for i in range(m - j):
+            f += vecs[j, i] * x[j + i]
+        f *= beta
+        for i in range(m - j):
+            x[j + i] -= f * vecs[j, i]
     return True
 
 
@@ -424,8 +486,12 @@ def gram_full_rank_unproved(a: FloatArray, rtol: float) -> bool:
 @jit(library=gram_full_rank_unproved, inline=True)
 def gram_full_rank_proved(a: FloatArray, rtol: float) -> bool:
     """Is every singular value of ``a`` proved above ``rtol`` times the largest, without an SVD?
-    :func:`full_rank_proved` on the Gram matrix of the shorter side (eigenvalues ``s_i^2``) with
-    ``rtol^2``; False means only "not proved".
+    The Cholesky factor L of the Gram matrix of the shorter side (``L L^T = a a^T``: the singular
+    values of ``a``) proved by :func:`lower_proved`; False means only "not proved" (also where the
+    factorisation breaks down). The Gram matrix's roundoff (up to ``k n eps`` relative to ``s_max^2``,
+    k and n the shorter and the longer side) hides the singular values below about
+    ``sqrt(k n eps) s_max``: an ``rtol`` that small is never proved (``rtol^2 <= 2 k n eps``; the
+    motion core asks for 1e-6, which a 6-row W can have proved up to 378 columns).
 
     The interpreted core calls :func:`gram_full_rank_unproved` instead, which never proves
     (LAPACK's SVD then decides; :func:`conditioning_class` gives the same classes either way); its
@@ -436,7 +502,9 @@ def gram_full_rank_proved(a: FloatArray, rtol: float) -> bool:
     """
     m, n = a.shape
     k = min(m, n)
-    work = np.empty((k, 2 * k))  # the Gram matrix in its left half, for proved_by_inverse
+    if rtol * rtol <= 2.0 * k * max(m, n) * _EPS:
+        return False
+    low = np.empty((k, k))  # the Gram matrix's lower triangle, then its Cholesky factor in place
     for i in range(k):
         for j in range(i + 1):
             s = 0.0
@@ -446,9 +514,21 @@ def gram_full_rank_proved(a: FloatArray, rtol: float) -> bool:
             else:
                 for t in range(m):
                     s += a[t, i] * a[t, j]
-            work[i, j] = s
-            work[j, i] = s
-    return proved_by_inverse(work, k, rtol * rtol)
+            low[i, j] = s
+    for j in range(k):
+        d = low[j, j]
+        for t in range(j):
+            d -= low[j, t] * low[j, t]
+        if not d > 0.0:
+            return False
+        d = np.sqrt(d)
+        low[j, j] = d
+        for i in range(j + 1, k):
+            s = low[i, j]
+            for t in range(j):
+                s -= low[i, t] * low[j, t]
+            low[i, j] = s / d
+    return lower_proved(low, k, rtol, np.empty((k, k)))
 
 
 @jit
