@@ -9,8 +9,15 @@ resident memory of the run (its processes' ``ru_maxrss``: for --workers the larg
     python benchmarks/batch_scale.py                 # N = 100,000
     python benchmarks/batch_scale.py --n 1000000     # and the 1,000,000-grasp run
     python benchmarks/batch_scale.py --n 100000 --n 1000000 --workers 2 --json out.json
+    python benchmarks/batch_scale.py --n 1000000 --keep /tmp/bs --baseline ../old/src   # side by side
 
 On the 2-core machine, "one core" runs pin the process to one CPU (taskset) and one numba thread.
+With ``--baseline SRC`` (the ``src`` folder of another checkout, say the last release's, its
+compiled core cached once by a first run) every one-core run is made twice, once with that
+source and once with this one, one after the other, and the ratio of their records per second
+is printed: a comparison measured side by side, on the same machine and files. With ``--keep``
+the datasets are kept in that folder, and a later run with the same folder reads them again
+instead of writing them.
 """
 
 from __future__ import annotations
@@ -67,12 +74,15 @@ def synthetic_records(n: int, seed: int = 0, bad_every: int = 0):
         made += b
 
 
-def write_dataset(folder: Path, n: int) -> tuple[Path, Path]:
+def write_dataset(folder: Path, n: int, reuse: bool = False) -> tuple[Path, Path]:
     import orjson
 
     from quasigrasp.files.parquet import write_parquet
 
     jsonl = folder / f"grasps_{n}.jsonl"
+    parquet = folder / f"grasps_{n}.parquet"
+    if reuse and jsonl.is_file() and parquet.is_file():
+        return jsonl, parquet
     with open(jsonl, "wb") as f:
         buf = []
         for rec in synthetic_records(n):
@@ -82,13 +92,15 @@ def write_dataset(folder: Path, n: int) -> tuple[Path, Path]:
                 buf = []
         if buf:
             f.write(b"\n".join(buf) + b"\n")
-    parquet = folder / f"grasps_{n}.parquet"
-    write_parquet(parquet, synthetic_records(n), row_group_size=10000)
+    write_parquet(parquet, synthetic_records(n), row_group_size=10000, force=True)
     return jsonl, parquet
 
 
-def run_cli(args: list[str], one_core: bool) -> dict:
+def run_cli(args: list[str], one_core: bool, source: str | None = None) -> dict:
+    """One run of the command line (``source``: another checkout's ``src`` to run instead of this one)."""
     env = dict(os.environ)
+    if source:
+        env["PYTHONPATH"] = os.pathsep.join([source, env.get("PYTHONPATH", "")]).rstrip(os.pathsep)
     cmd = [sys.executable, "-m", "quasigrasp", "batch", *args, "--quiet"]
     if one_core:
         env["NUMBA_NUM_THREADS"] = "1"
@@ -118,6 +130,7 @@ def main() -> None:
     ap.add_argument("--workers", type=int, default=2, help="also run --workers N (0: skip)")
     ap.add_argument("--keep", type=Path, default=None, help="write the datasets here and keep them")
     ap.add_argument("--json", type=Path, default=None, help="write the measurements here")
+    ap.add_argument("--baseline", default=None, help="another checkout's src folder: each one-core run side by side")
     args = ap.parse_args()
     sizes = args.n or [100_000]
     folder = args.keep or Path(tempfile.mkdtemp(prefix="qg_batch_"))
@@ -126,7 +139,7 @@ def main() -> None:
     try:
         for n in sizes:
             t0 = time.perf_counter()
-            jsonl, parquet = write_dataset(folder, n)
+            jsonl, parquet = write_dataset(folder, n, reuse=args.keep is not None)
             mib = jsonl.stat().st_size / 2**20, parquet.stat().st_size / 2**20
             print(f"N={n:,}: dataset written in {time.perf_counter() - t0:.0f} s "
                   f"(JSON lines {mib[0]:.0f} MiB, Parquet {mib[1]:.0f} MiB)", flush=True)
@@ -146,13 +159,20 @@ def main() -> None:
                          ([pq_, "--fast", *o("r7.parquet"), "--workers", str(args.workers)], False),
                          ([j, "--fast", *o("r8.jsonl"), "--workers", str(args.workers)], False)]
             for cli_args, one_core in runs:
+                shown = " ".join(a if not a.startswith(str(folder)) else Path(a).name for a in cli_args)
+                base = run_cli(cli_args, one_core, args.baseline) if args.baseline and one_core else None
                 r = run_cli(cli_args, one_core)
                 r["n"] = n
+                if base is not None:
+                    r["baseline"] = base
                 results.append(r)
-                shown = " ".join(a if not a.startswith(str(folder)) else Path(a).name for a in cli_args)
                 print(f"  {shown:60s} {'1 core ' if one_core else '2 cores'} wall {r['wall_s']:7.1f} s  "
                       f"run {r['run_s']} s  {r['records_per_s']} rec/s  peak {r['peak_rss_mib']} MiB  "
                       f"(exit {r['returncode']})", flush=True)
+                if base is not None:
+                    ratio = (r["records_per_s"] or 0) / (base["records_per_s"] or 1)
+                    print(f"  {'':60s} baseline {base['records_per_s']} rec/s, peak {base['peak_rss_mib']} MiB "
+                          f"(exit {base['returncode']}): this code {ratio:.3f}x", flush=True)
             for f in folder.glob("r*.*"):
                 f.unlink() if f.is_file() else shutil.rmtree(f)
             if not args.keep:
