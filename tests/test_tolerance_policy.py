@@ -189,7 +189,7 @@ def test_the_core_array_is_unchanged_by_the_fields_after_it() -> None:
     names = [f.name for f in dataclasses.fields(policy.Tolerances)]
     assert names[:9] == ["rank", "feasibility", "positive", "optimality", "equilibrium", "pinv_cutoff", "roundoff",
                          "no_length", "twist_roundoff"]
-    assert policy.N_FLOATS == 10 and policy.TWIST_ROUNDOFF == 8 and policy.CONDITIONING == 9
+    assert policy.N_FLOATS == 11 and policy.TWIST_ROUNDOFF == 8 and policy.CONDITIONING == 9 and policy.LP_MARGIN == 10
     t = policy.Tolerances(symmetry=1e-6, same_twist=1e-6, nnls_iterations_per_variable=3)
     assert np.array_equal(t.as_array(), policy.DEFAULT_TOLERANCES.as_array())
 

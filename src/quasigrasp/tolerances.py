@@ -40,6 +40,11 @@ absolute tolerances below apply to numbers of order one.
                        grasps of at most :data:`EXACT_CONTACTS` contacts). Singular values
                        between ``roundoff`` and ``rank`` times sigma_max are dropped from W_n
                        before the motion LPs, as the rank rule drops them.
+``lp_margin``          how far outside its rows and bounds an LP engine may accept a point as
+                       feasible, with room to spare (the dense simplex accepts 1e-9, HiGHS 1e-7):
+                       a Farkas certificate that holds with every row and bound of LP (37)
+                       relaxed by it proves that no engine would find the LP feasible, and the
+                       LP is not solved (:func:`quasigrasp.core.closure.strong_force_one`).
 ``bland_after``        consecutive degenerate pivots of the dense simplex before Bland's rule.
 ``iteration_base``,    the dense simplex stops after ``base + per_variable * (m + n)``
 ``iterations_per_      iterations (then HiGHS takes over).
@@ -56,8 +61,8 @@ per_variable``         :func:`quasigrasp.motion.least_norm.nnls`) stops after th
 
 Inside the compiled core the tolerances travel as the array :meth:`Tolerances.as_array`,
 indexed by the constants ``RANK``, ``FEASIBILITY``, ``POSITIVE``, ``OPTIMALITY``,
-``EQUILIBRIUM``, ``PINV_CUTOFF``, ``ROUNDOFF``, ``NO_LENGTH``, ``TWIST_ROUNDOFF`` and ``CONDITIONING``
-of this module (the fields after ``conditioning`` are not part of it).
+``EQUILIBRIUM``, ``PINV_CUTOFF``, ``ROUNDOFF``, ``NO_LENGTH``, ``TWIST_ROUNDOFF``, ``CONDITIONING``
+and ``LP_MARGIN`` of this module (the fields after ``lp_margin`` are not part of it).
 
 The layers above the analyses decide zero, equality and convergence by the policies of this
 module too, one frozen dataclass each, reached through one module constant each:
@@ -99,6 +104,7 @@ __all__ = [
     "FEASIBILITY",
     "FRICTION_TOLERANCES",
     "GEOMETRY_TOLERANCES",
+    "LP_MARGIN",
     "NO_LENGTH",
     "N_FLOATS",
     "OPTIMALITY",
@@ -118,12 +124,12 @@ __all__ = [
 ]
 
 _FLOATS = ("rank", "feasibility", "positive", "optimality", "equilibrium", "pinv_cutoff", "roundoff", "no_length",
-           "twist_roundoff", "conditioning")
-RANK, FEASIBILITY, POSITIVE, OPTIMALITY, EQUILIBRIUM, PINV_CUTOFF, ROUNDOFF, NO_LENGTH, TWIST_ROUNDOFF, CONDITIONING = \
-    range(10)
+           "twist_roundoff", "conditioning", "lp_margin")
+RANK, FEASIBILITY, POSITIVE, OPTIMALITY, EQUILIBRIUM, PINV_CUTOFF, ROUNDOFF, NO_LENGTH, TWIST_ROUNDOFF, CONDITIONING, \
+    LP_MARGIN = range(11)
 #: the length of :meth:`Tolerances.as_array`
 N_FLOATS = len(_FLOATS)
-# the float fields after conditioning (not in as_array), also numbers in (0, 1)
+# the float fields after lp_margin (not in as_array), also numbers in (0, 1)
 _MORE_FLOATS = ("symmetry", "same_twist")
 
 
@@ -141,6 +147,7 @@ class Tolerances:
     no_length: float = 1e-12
     twist_roundoff: float = 1e-14
     conditioning: float = 1e-6
+    lp_margin: float = 1e-5
     bland_after: int = 20
     iteration_base: int = 200
     iterations_per_variable: int = 50

@@ -269,3 +269,48 @@ def test_lower_proved_on_triangles() -> None:
             assert s[-1] > rtol * s[0]
         if s[-1] > 1e-10 * s[0] and s[0] / s[-1] < 1.0 / (4.0 * k * rtol):
             assert proved
+
+
+@pytest.mark.parametrize("engine", ENGINES)
+def test_closure_rank_and_min_norm_of_few_contacts(engine: str) -> None:
+    """W with no more contacts than rows (tall or square: one SVD for rank and ``W^+ g``, a square W
+    first proved nonsingular and solved with the inverse the proof made) against LAPACK: the rank
+    (away from the rank rule's edge) and numpy's ``pinv``."""
+    from quasigrasp.core.closure import closure_rank_and_min_norm
+
+    run = closure_rank_and_min_norm if engine == "compiled" else interpreted(closure_rank_and_min_norm)
+    rng = np.random.default_rng(13)
+    for _ in range(600):
+        k = int(rng.choice([3, 6]))
+        n = int(rng.integers(1, k + 1))
+        u, _ = np.linalg.qr(rng.standard_normal((k, k)))
+        v, _ = np.linalg.qr(rng.standard_normal((n, n)))
+        s = 10.0 ** -rng.uniform(0.0, 6.0, size=n)
+        s[0] = 1.0
+        if rng.random() < 0.3:
+            s[rng.integers(n)] = 0.0  # rank-deficient
+        w = (u[:, :n] * s) @ v.T * 10.0 ** rng.uniform(-2.0, 2.0)
+        g = rng.standard_normal(k)
+        rank, x = run(w, g, 1e-9, 1e-15)
+        assert rank == _lapack_rank(w, 1e-9)
+        ref = np.linalg.pinv(w, rcond=1e-15) @ g
+        cond = s.max() / s[s > 0].min() if (s > 0).any() else 1.0
+        np.testing.assert_allclose(x, ref, rtol=0, atol=1e-12 * cond * max(1.0, float(np.abs(ref).max())))
+
+
+@pytest.mark.skipif(not HAVE_NUMBA, reason="compiled only (interpreted, LAPACK decides)")
+def test_tall_shortcut_takes_well_conditioned_columns() -> None:
+    """A tall W (fewer contacts than rows) with independent columns is proved without the SVD, and its
+    least-squares solution is numpy's; a rank-deficient one is never proved."""
+    rng = np.random.default_rng(14)
+    for _ in range(300):
+        k = int(rng.choice([3, 6]))
+        m = int(rng.integers(1, k))
+        w = rng.standard_normal((k, m))
+        g = rng.standard_normal(k)
+        x = np.empty(m)
+        assert linalg.full_column_rank_lstsq(w, g, 1e-9, x)
+        np.testing.assert_allclose(x, np.linalg.lstsq(w, g, rcond=None)[0], rtol=1e-10, atol=1e-10)
+        if m > 1:
+            w[:, -1] = w[:, 0]
+            assert not linalg.full_column_rank_lstsq(w, g, 1e-9, x)

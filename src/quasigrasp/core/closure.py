@@ -18,16 +18,19 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ..tolerances import DEFAULT_TOLERANCES, EQUILIBRIUM, FEASIBILITY, NO_LENGTH, PINV_CUTOFF, POSITIVE, RANK
+from ..tolerances import DEFAULT_TOLERANCES, EQUILIBRIUM, FEASIBILITY, LP_MARGIN, NO_LENGTH, PINV_CUTOFF, POSITIVE, RANK
 from .jit import borrowed, interpreted, jit, prange
 from .linalg import (
+    full_column_rank_lstsq,
     full_rank_min_norm_into,
+    full_rank_proved_into,
     lstsq_min_norm,
     matvec,
     null_space_basis,
     numerical_rank,
     rank_of_singular_values,
     svd_rows,
+    tall_min_norm,
     transposed,
     wide_min_norm,
 )
@@ -58,6 +61,7 @@ __all__ = [
     "form_closure_single",
     "interpreted",
     "measure_lp",
+    "null_rows_infeasible",
     "squeezable_single",
     "squeezable_support",
     "strong_force_batch",
@@ -166,16 +170,35 @@ def closure_rank_and_min_norm_into(w: FloatArray, g: FloatArray, rtol: float, cu
     shape), where both take the same; ``work, vecs, betas, inv``: the buffers of
     :func:`~quasigrasp.core.linalg.full_rank_min_norm_into` (:func:`closure_scratch`)."""
     n_q, n_c = w.shape
+    # full rank proved without the SVD (the usual grasp): every singular value kept (the proof's
+    # bound is the larger of the rank's and the cut-off's), the same x
+    bound = max(rtol, cutoff if cutoff > 0.0 else _EPS * max(n_q, n_c))
     if n_q < n_c <= LARGE_N_C:
-        # full rank proved without the SVD (the usual grasp): every singular value kept (the
-        # proof's bound is the larger of the rank's and the cut-off's), the same x
-        if full_rank_min_norm_into(w, g, max(rtol, cutoff if cutoff > 0.0 else _EPS * n_c), x, work, vecs, betas,
-                                   inv):
+        if full_rank_min_norm_into(w, g, bound, x, work, vecs, betas, inv):
             return n_q
         vm = np.empty((n_q, n_q))
         sm = svd_rows(w, vm)
         x[:] = wide_min_norm(w, g, cutoff, sm, vm)
         return rank_of_singular_values(sm, rtol)
+    if n_c <= n_q:  # few contacts: a proof first (square: Gauss-Jordan; tall: Householder QR), else one SVD
+        if n_c == n_q:
+            square = np.empty((n_q, 2 * n_q))
+            for i in range(n_q):
+                for j in range(n_q):
+                    square[i, j] = w[i, j]
+            if full_rank_proved_into(square, n_q, bound):  # W^+ g = W^-1 g, the inverse the proof made
+                for j in range(n_q):
+                    s = 0.0
+                    for i in range(n_q):
+                        s += square[j, n_q + i] * g[i]
+                    x[j] = s
+                return n_q
+        elif full_column_rank_lstsq(w, g, bound, x):  # tall, its columns proved independent
+            return n_c
+        vt = np.empty((n_c, n_c))
+        sv = svd_rows(transposed(w), vt)
+        x[:] = tall_min_norm(w, g, cutoff, sv, vt)
+        return rank_of_singular_values(sv, rtol)
     x[:] = closure_min_norm(w, g, cutoff)
     return closure_rank(w, rtol)
 
@@ -583,6 +606,36 @@ def unprevented_twist(w: FloatArray, tols: FloatArray, out: FloatArray) -> tuple
 FLAG_FORM_CLOSURE, FLAG_EQUILIBRIUM, FLAG_LP_FEASIBLE, FLAG_STRONG = range(4)
 
 
+@jit(inline=True)
+def null_rows_infeasible(a: FloatArray, y: FloatArray, lo: FloatArray, hi: FloatArray, margin: float) -> bool:
+    """Is ``{x : a x = 0,  lo <= x <= hi}`` proved empty even with every row and bound relaxed by
+    ``margin`` (``|a x| <= margin``, ``lo - margin <= x <= hi + margin``), by the multipliers ``y``
+    (any vector; an LP's row duals on ``a`` make a good one)? Farkas: with ``v = -a^T y``, every such x
+    has ``sum_j v_j x_j = -y^T a x <= ||y||_1 margin``, and at least ``sum_j v_j (lo_j - margin)``
+    over ``v_j > 0`` plus ``v_j (hi_j + margin)`` over ``v_j <= 0``; when that lower bound exceeds
+    twice the upper one (plus ``margin``, for the roundoff of v), no x is left. NaN anywhere: False
+    (not proved).
+
+    >>> a = np.array([[1.0, 1.0]])  # x_1 + x_2 = 0 with x_1 >= 0.5, x_2 >= 0: empty
+    >>> lo, hi = np.array([0.5, 0.0]), np.array([1.0, 1.0])
+    >>> bool(interpreted(null_rows_infeasible)(a, np.array([-1.0]), lo, hi, 1e-5))
+    True
+    >>> bool(interpreted(null_rows_infeasible)(a, np.array([-1.0]), np.zeros(2), hi, 1e-5))  # x = 0 is in it
+    False
+    """
+    n_q, nv = a.shape
+    ynorm = 0.0
+    for k in range(n_q):
+        ynorm += abs(y[k])
+    low = 0.0
+    for j in range(nv):
+        v = 0.0
+        for k in range(n_q):
+            v -= a[k, j] * y[k]
+        low += v * (lo[j] - margin) if v > 0.0 else v * (hi[j] + margin)
+    return low > 2.0 * ynorm * margin + margin
+
+
 @jit
 def strong_force_one(w: FloatArray, g: FloatArray, force_scale: float, tols: FloatArray, ws: tuple[Any, ...],
                      scratch: tuple[Any, ...], c_row: FloatArray, support: BoolArray, c_null: FloatArray,
@@ -626,7 +679,7 @@ def strong_force_one(w: FloatArray, g: FloatArray, force_scale: float, tols: Flo
             covered = False
     # (37) on a = [W, W 1] with the last column held at 0: the same LP, started from the basis the
     # box LP or the rounds ended in (only costs and bounds change); its data in the workspace's spares,
-    # free again: form_closure_of is done with them
+    # free again: form_closure_of is done with them (their y still holds the duals of its last LP on a)
     c37, z0, _, lo, hi, x37, y37, z37 = lp_buffers(ws, n_q, n_c + 1)
     for j in range(n_c):
         c37[j] = -1.0
@@ -635,8 +688,15 @@ def strong_force_one(w: FloatArray, g: FloatArray, force_scale: float, tols: Flo
     c37[n_c], lo[n_c], hi[n_c] = 0.0, 0.0, 0.0
     for k in range(n_q):
         z0[k] = 0.0
-    warm_start_same_matrix(ws)
-    st37 = lp_solve(c37, a, z0, z0, lo, hi, x37, y37, z37, ws)
+    if null_rows_infeasible(a, y37, lo, hi, tols[LP_MARGIN]):
+        # the last LP's duals prove (37) infeasible (where no contact is squeezable, the rounds' always
+        # do unless c_row >= 0): as solving it would find, without the pivots
+        st37 = INFEASIBLE
+        for j in range(n_c + 1):
+            x37[j] = np.nan
+    else:
+        warm_start_same_matrix(ws)
+        st37 = lp_solve(c37, a, z0, z0, lo, hi, x37, y37, z37, ws)
     for j in range(n_c):  # within the simplex's primal tolerance of its bounds: on them (NaN stays NaN)
         c_null[j] = min(max(x37[j], lo[j]), hi[j]) if st37 == OPTIMAL else x37[j]
     if st37 == OPTIMAL:

@@ -29,9 +29,11 @@ from .jit import interpreted, jit
 
 __all__ = [
     "conditioning_class",
+    "full_column_rank_lstsq",
     "full_rank_min_norm",
     "full_rank_min_norm_into",
     "full_rank_proved",
+    "full_rank_proved_into",
     "gram_full_rank_proved",
     "interpreted",
     "least_distance",
@@ -48,6 +50,7 @@ __all__ = [
     "rows_full_rank_proved",
     "rows_into",
     "svd_rows",
+    "tall_min_norm",
     "transposed",
     "zero_force_column",
 ]
@@ -291,6 +294,46 @@ def full_rank_min_norm_into(w: FloatArray, g: FloatArray, rtol: float, x: FloatA
     return True
 
 
+def full_column_rank_lstsq_unproved(w: FloatArray, g: FloatArray, rtol: float, x: FloatArray) -> bool:
+    """:func:`full_column_rank_lstsq` interpreted: never proved (LAPACK's SVD decides)."""
+    return False
+
+
+@jit(library=full_column_rank_lstsq_unproved)
+def full_column_rank_lstsq(w: FloatArray, g: FloatArray, rtol: float, x: FloatArray) -> bool:
+    """Is the tall W (k x m, k > m: fewer contacts than wrench components) proved to have full
+    column rank, every singular value above ``rtol * sigma_max``, without an SVD? Then ``x = W^+ g``
+    (its least-squares solution) and True. :func:`full_rank_min_norm_into` on ``W^T``:
+    ``W^T = [L 0] Q`` (:func:`reflect_rows_into`), L proved by :func:`lower_proved`, and
+    ``L^T x = (Q g)[:m]`` by back substitution. False means only "not proved" (the SVD decides);
+    interpreted, never proved."""
+    k, m = w.shape
+    wt = transposed(w)
+    work = np.empty((m, k))
+    vecs = np.empty((m, k))
+    betas = np.empty(m)
+    reflect_rows_into(wt, work, vecs, betas)
+    if not lower_proved(work, m, rtol, np.empty((m, m))):
+        return False
+    qg = g.copy()
+    for j in range(m):  # Q g = H_m .. H_1 g, the first reflection first
+        beta = betas[j]
+        if beta == 0.0:
+            continue
+        f = 0.0
+        for i in range(k - j):
+            f += vecs[j, i] * qg[j + i]
+        f *= beta
+        for i in range(k - j):
+            qg[j + i] -= f * vecs[j, i]
+    for i in range(m - 1, -1, -1):  # L^T x = (Q g)[:m]
+        s = qg[i]
+        for t in range(i + 1, m):
+            s -= work[t, i] * x[t]
+        x[i] = s / work[i, i]
+    return True
+
+
 @jit
 def row_norms(x: FloatArray) -> FloatArray:
     """The Euclidean norm of each row of ``x``."""
@@ -351,6 +394,19 @@ def full_rank_proved_by_svd(a: FloatArray, rtol: float) -> bool:
 def full_rank_proved_by_svd_of_rows(w: FloatArray, mask: BoolArray, n: int, rtol: float) -> bool:
     """:func:`rows_full_rank_proved` interpreted: never proved (as :func:`full_rank_proved_by_svd`)."""
     return False
+
+
+def full_rank_proved_into_by_svd(work: FloatArray, n: int, rtol: float) -> bool:
+    """:func:`full_rank_proved_into` interpreted: never proved (as :func:`full_rank_proved_by_svd`)."""
+    return False
+
+
+@jit(library=full_rank_proved_into_by_svd, inline=True)
+def full_rank_proved_into(work: FloatArray, n: int, rtol: float) -> bool:
+    """:func:`full_rank_proved` of the square matrix in the left half of ``work`` (n x 2n); when
+    proved, the right half holds its inverse (:func:`proved_by_inverse`), for a caller that solves
+    with it."""
+    return proved_by_inverse(work, n, rtol)
 
 
 @jit(library=full_rank_proved_by_svd, inline=True)
@@ -665,7 +721,16 @@ def lstsq_min_norm(a: FloatArray, b: FloatArray, cutoff: float) -> FloatArray:
         vm = np.empty((m, m))
         return wide_min_norm(a, b, cutoff, svd_rows(a, vm), vm)
     vt = np.empty((n, n))
-    s = svd_rows(transposed(a), vt)  # a v_j = s_j u_j,  v_j = vt[j]
+    return tall_min_norm(a, b, cutoff, svd_rows(transposed(a), vt), vt)
+
+
+@jit
+def tall_min_norm(a: FloatArray, b: FloatArray, cutoff: float, s: FloatArray, vt: FloatArray) -> FloatArray:
+    """:func:`lstsq_min_norm` of a tall or square ``a`` (m >= n) given ``s = svd_rows(a^T, vt)``
+    (``a v_j = s_j u_j``, ``v_j = vt[j]``): x is the sum over the kept j of
+    ``v_j (v_j^T a^T b) / s_j^2``."""
+    m, n = a.shape
+    x = np.zeros(n)
     atb = rmatvec(a, b)
     cut = (cutoff if cutoff > 0.0 else _EPS * max(m, n)) * s.max()
     for j in range(n):
