@@ -196,6 +196,7 @@ def test_the_core_array_is_unchanged_by_the_fields_after_it() -> None:
 
 @pytest.mark.parametrize(("cls", "field", "bad"), [
     (policy.Tolerances, "symmetry", 0.0), (policy.Tolerances, "same_twist", 1.5),
+    (policy.Tolerances, "lp_margin", 1e-9),  # below the LP engines' feasibility tolerances: no certificate
     (policy.Tolerances, "nnls_iterations_per_variable", 0), (policy.GeometryTolerances, "contact", float("nan")),
     (policy.SimulationTolerances, "max_halvings", 2.5), (policy.SimulationTolerances, "flat", -1e-6),
     (policy.DisplayTolerances, "printed", True), (policy.FrictionTolerances, "max_bisections", 0),

@@ -44,7 +44,8 @@ absolute tolerances below apply to numbers of order one.
                        feasible, with room to spare (the dense simplex accepts 1e-9, HiGHS 1e-7):
                        a Farkas certificate that holds with every row and bound of LP (37)
                        relaxed by it proves that no engine would find the LP feasible, and the
-                       LP is not solved (:func:`quasigrasp.core.closure.strong_force_one`).
+                       LP is not solved (:func:`quasigrasp.core.closure.strong_force_one`). At
+                       least :data:`LP_MARGIN_FLOOR` (1e-6).
 ``bland_after``        consecutive degenerate pivots of the dense simplex before Bland's rule.
 ``iteration_base``,    the dense simplex stops after ``base + per_variable * (m + n)``
 ``iterations_per_      iterations (then HiGHS takes over).
@@ -105,6 +106,7 @@ __all__ = [
     "FRICTION_TOLERANCES",
     "GEOMETRY_TOLERANCES",
     "LP_MARGIN",
+    "LP_MARGIN_FLOOR",
     "NO_LENGTH",
     "N_FLOATS",
     "OPTIMALITY",
@@ -160,6 +162,9 @@ class Tolerances:
             value = getattr(self, name)
             if isinstance(value, bool) or not (isinstance(value, float | int) and 0.0 < float(value) < 1.0):
                 raise ValueError(f"tolerances.{name} must be a number in (0, 1), got {value!r}")
+        if self.lp_margin < LP_MARGIN_FLOOR:
+            raise ValueError(f"tolerances.lp_margin must be at least {LP_MARGIN_FLOOR} (above the LP engines' "
+                             f"feasibility tolerances, 1e-9 and HiGHS's 1e-7), got {self.lp_margin!r}")
         for name in ("bland_after", "iteration_base", "iterations_per_variable", "nnls_iterations_per_variable"):
             value = getattr(self, name)
             low = 1 if name == "nnls_iterations_per_variable" else 0
@@ -187,6 +192,8 @@ class Tolerances:
 
 
 _ARRAYS: dict[tuple[Tolerances, bool] | bool, np.ndarray] = {}
+#: the smallest ``lp_margin``: ten times HiGHS's primal feasibility tolerance (the dense simplex's is 1e-9)
+LP_MARGIN_FLOOR = 1e-6
 #: the most contacts of a grasp whose ill-conditioned motion is decided in exact arithmetic
 EXACT_CONTACTS = 64
 

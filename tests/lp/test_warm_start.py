@@ -76,6 +76,19 @@ def test_cost_families_of_the_support_rounds(lp) -> None:
             _check(lp, ws, cost, w, zero, zero, lo, hi)
 
 
+def _member(rng, m: int, n: int, equalities: float) -> tuple[np.ndarray, ...]:
+    """A family member's costs and bounds, drawn afresh: ``(c, rl, ru, cl, cu)`` (some bounds infinite,
+    a share ``equalities`` of the rows fixed)."""
+    c = rng.normal(size=n)
+    cl = np.where(rng.random(n) < 0.8, -rng.random(n), -np.inf)
+    cu = np.where(rng.random(n) < 0.8, rng.random(n) + 0.5, np.inf)
+    b = rng.normal(size=m)
+    eq = rng.random(m) < equalities
+    rl = np.where(eq, b, b - rng.random(m))
+    ru = np.where(eq, b, np.where(rng.random(m) < 0.5, np.inf, b + rng.random(m)))
+    return c, rl, ru, cl, cu
+
+
 def test_families_with_changed_bounds_and_rows(lp) -> None:
     """Costs, column and row bounds all drawn again per member: the old basis is often infeasible."""
     rng = np.random.default_rng(4)
@@ -85,13 +98,7 @@ def test_families_with_changed_bounds_and_rows(lp) -> None:
         a = rng.normal(size=(m, n))
         ws = lp.workspace(m, n)
         for _ in range(5):
-            c = rng.normal(size=n)
-            cl = np.where(rng.random(n) < 0.8, -rng.random(n), -np.inf)
-            cu = np.where(rng.random(n) < 0.8, rng.random(n) + 0.5, np.inf)
-            b = rng.normal(size=m)
-            eq = rng.random(m) < 0.5
-            rl = np.where(eq, b, b - rng.random(m))
-            ru = np.where(eq, b, np.where(rng.random(m) < 0.5, np.inf, b + rng.random(m)))
+            c, rl, ru, cl, cu = _member(rng, m, n, 0.5)
             seen.add(_check(lp, ws, c, a, rl, ru, cl, cu))
     assert seen == {0, 1, 2}  # optimal, infeasible and unbounded members all met
 
@@ -133,13 +140,7 @@ def test_same_matrix_families_keep_the_inverse(lp) -> None:
         a = rng.normal(size=(m, n))
         ws = lp.workspace(m, n)
         for k in range(6):
-            c = rng.normal(size=n)
-            cl = np.where(rng.random(n) < 0.8, -rng.random(n), -np.inf)
-            cu = np.where(rng.random(n) < 0.8, rng.random(n) + 0.5, np.inf)
-            b = rng.normal(size=m)
-            eq = rng.random(m) < 0.7
-            rl = np.where(eq, b, b - rng.random(m))
-            ru = np.where(eq, b, np.where(rng.random(m) < 0.5, np.inf, b + rng.random(m)))
+            c, rl, ru, cl, cu = _member(rng, m, n, 0.7)
             seen.add(_check(lp, ws, c, a, rl, ru, cl, cu, "same" if k else False))
     assert seen == {0, 1, 2}
 
@@ -161,19 +162,30 @@ def test_a_long_same_matrix_chain(lp) -> None:
 
 
 def test_a_broken_same_matrix_promise_is_still_right(lp) -> None:
-    """The caller says "same matrix" but changed it in place, or passes another one: a new array is
-    refactorised (its address differs), and a changed one fails the accuracy check before any
-    optimum is declared (then it is refactorised): the answers are still those of HiGHS."""
+    """The caller says "same matrix" but changed it in place, or passes another one, possibly after
+    an LP that ended at its contradictory bounds: a new array is refactorised (its address differs),
+    and a changed one fails the probe of the kept inverse: the answers, unbounded ones too, are still
+    those of HiGHS."""
     rng = np.random.default_rng(8)
-    for k in range(100):
-        m, n = 4, 9
+    seen = set()
+    for k in range(400):
+        m, n = int(rng.integers(1, 6)), int(rng.integers(2, 10))
         a = rng.normal(size=(m, n))
         ws = lp.workspace(m, n)
-        c, cl, cu = rng.normal(size=n), -np.ones(n), np.ones(n)
-        rl = ru = 0.1 * rng.normal(size=m)
-        _check(lp, ws, c, a, rl, ru, cl, cu, False)
-        if k % 2:
+        _check(lp, ws, *_with(a, _member(rng, m, n, 0.5)), False)
+        if k % 3 == 0:
             a[:, :] = rng.normal(size=(m, n))  # in place: the same address
-        else:
+        elif k % 3 == 1:
             a = rng.normal(size=(m, n))
-        _check(lp, ws, rng.normal(size=n), a, rl, ru, cl, cu, "same")
+        else:  # changed in place, then an LP that stops at its contradictory bounds
+            a[:, :] = rng.normal(size=(m, n))
+            x, y, z = np.empty(n), np.empty(m), np.empty(n)
+            assert lp.lp_solve(np.zeros(n), a, np.ones(m), np.zeros(m), np.zeros(n), np.ones(n), x, y, z, ws) == 1
+        seen.add(_check(lp, ws, *_with(a, _member(rng, m, n, 0.5)), "same"))
+    assert seen == {0, 1, 2}
+
+
+def _with(a: np.ndarray, member: tuple[np.ndarray, ...]) -> tuple[np.ndarray, ...]:
+    """``(c, a, rl, ru, cl, cu)`` for :func:`_check` from a matrix and a :func:`_member`."""
+    c, rl, ru, cl, cu = member
+    return c, a, rl, ru, cl, cu

@@ -613,8 +613,8 @@ def null_rows_infeasible(a: FloatArray, y: FloatArray, lo: FloatArray, hi: Float
     (any vector; an LP's row duals on ``a`` make a good one)? Farkas: with ``v = -a^T y``, every such x
     has ``sum_j v_j x_j = -y^T a x <= ||y||_1 margin``, and at least ``sum_j v_j (lo_j - margin)``
     over ``v_j > 0`` plus ``v_j (hi_j + margin)`` over ``v_j <= 0``; when that lower bound exceeds
-    twice the upper one (plus ``margin``, for the roundoff of v), no x is left. NaN anywhere: False
-    (not proved).
+    twice the upper one (plus ``margin``, for the roundoff of v), no x is left. A NaN in ``a`` or ``y``
+    proves nothing (False); ``lo`` and ``hi`` must be numbers (infinite bounds prove nothing).
 
     >>> a = np.array([[1.0, 1.0]])  # x_1 + x_2 = 0 with x_1 >= 0.5, x_2 >= 0: empty
     >>> lo, hi = np.array([0.5, 0.0]), np.array([1.0, 1.0])

@@ -28,6 +28,7 @@ from numpy.typing import NDArray
 from .jit import interpreted, jit
 
 __all__ = [
+    "apply_reflection",
     "conditioning_class",
     "full_column_rank_lstsq",
     "full_rank_min_norm",
@@ -189,6 +190,22 @@ def reflect_rows_into(x: FloatArray, work: FloatArray, vecs: FloatArray, betas: 
 
 
 @jit(inline=True)
+def apply_reflection(vecs: FloatArray, betas: FloatArray, j: int, v: FloatArray) -> None:
+    """``v <- H_j v`` for a reflection of :func:`reflect_rows_into` (``H_j = I - betas[j] u u^T``,
+    u the first ``v.size - j`` entries of ``vecs[j]`` on the coordinates ``j ..``)."""
+    beta = betas[j]
+    if beta == 0.0:
+        return
+    size = v.size - j
+    f = 0.0
+    for i in range(size):
+        f += vecs[j, i] * v[j + i]
+    f *= beta
+    for i in range(size):
+        v[j + i] -= f * vecs[j, i]
+
+
+@jit(inline=True)
 def lower_factor(x: FloatArray) -> FloatArray:
     """The k x k lower-triangular L with ``L L^T = x x^T`` for a wide ``x`` (k x m, m > k), by
     Householder reflections from the right: ``x = [L 0] H_k .. H_1`` (:func:`reflect_rows_into`;
@@ -282,15 +299,7 @@ def full_rank_min_norm_into(w: FloatArray, g: FloatArray, rtol: float, x: FloatA
     for t in range(k, m):
         x[t] = 0.0
     for j in range(k - 1, -1, -1):  # Q^T = H_1 .. H_k, the last reflection first
-        beta = betas[j]
-        if beta == 0.0:
-            continue
-        f = 0.0
-        for i in range(m - j):
-            f += vecs[j, i] * x[j + i]
-        f *= beta
-        for i in range(m - j):
-            x[j + i] -= f * vecs[j, i]
+        apply_reflection(vecs, betas, j, x)
     return True
 
 
@@ -317,15 +326,7 @@ def full_column_rank_lstsq(w: FloatArray, g: FloatArray, rtol: float, x: FloatAr
         return False
     qg = g.copy()
     for j in range(m):  # Q g = H_m .. H_1 g, the first reflection first
-        beta = betas[j]
-        if beta == 0.0:
-            continue
-        f = 0.0
-        for i in range(k - j):
-            f += vecs[j, i] * qg[j + i]
-        f *= beta
-        for i in range(k - j):
-            qg[j + i] -= f * vecs[j, i]
+        apply_reflection(vecs, betas, j, qg)
     for i in range(m - 1, -1, -1):  # L^T x = (Q g)[:m]
         s = qg[i]
         for t in range(i + 1, m):
@@ -547,7 +548,7 @@ def gram_full_rank_proved(a: FloatArray, rtol: float) -> bool:
     factorisation breaks down). The Gram matrix's roundoff (up to ``k n eps`` relative to ``s_max^2``,
     k and n the shorter and the longer side) hides the singular values below about
     ``sqrt(k n eps) s_max``: an ``rtol`` that small is never proved (``rtol^2 <= 2 k n eps``; the
-    motion core asks for 1e-6, which a 6-row W can have proved up to 378 columns).
+    motion core asks for 1e-6, which a 6-row W can have proved up to 375 columns).
 
     The interpreted core calls :func:`gram_full_rank_unproved` instead, which never proves
     (LAPACK's SVD then decides; :func:`conditioning_class` gives the same classes either way); its

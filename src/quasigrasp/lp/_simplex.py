@@ -21,10 +21,11 @@ nonbasic variables go to their new bounds, and the phase-1 costs of the loop res
 feasibility if the new bounds broke it. A basis singular for the new matrix starts cold.
 When the caller's matrix is the very one the last LP was solved on
 (:func:`start_from_last_basis_same_matrix`), its ``B^{-1}`` is kept instead of recomputed (the
-Gauss-Jordan elimination was most of a warm start's cost: 0.37 us at m = 6, n = 12): it is only
+Gauss-Jordan elimination was most of a warm start's cost: 0.36 us at m = 6, n = 12): it is only
 kept when the last solve ended optimal or infeasible (its ``B^{-1}`` then passed the accuracy check
-below) and the matrix is at the same address; it is checked again, as always, before the next LP's
-optimum is declared.
+below), the matrix is at the same address, and a probe ``B^{-1} (B 1) = 1`` holds (a matrix whose
+numbers changed in place fails it); it is checked again, as always, before the next LP's optimum
+or infeasibility is declared.
 
 ``B^{-1}`` is kept explicitly (m is tiny), updated by the product-form rank-one update and
 recomputed by Gauss-Jordan elimination with partial pivoting every ``REFACTOR_EVERY``
@@ -247,6 +248,36 @@ def _basic_values(A: np.ndarray, iw: np.ndarray, fw: np.ndarray) -> None:
 
 
 @jit(inline=True)
+def _inverse_fits(A: np.ndarray, iw: np.ndarray, fw: np.ndarray) -> bool:
+    """Does the kept ``B^{-1}`` still invert the basis matrix of ``A`` (columns ``head`` of
+    ``[A -I]``)? A probe, ``B^{-1} (B 1) = 1`` to ``TOL_ACCURATE`` (relative), in O(m^2): a basis
+    inverse of an array whose numbers changed since fails it, and is refactorised instead of
+    trusted."""
+    o_head, _o_state, _o_lo, _o_up, _o_val, _o_cost, o_binv, _o_work, _o_cb, _o_y, o_alpha, _o_rhs, _o_dj = _offsets(iw)
+    m, n = A.shape
+    for i in range(m):
+        fw[o_alpha + i] = 0.0
+    for r in range(m):
+        j = iw[o_head + r]
+        if j < n:
+            for i in range(m):
+                fw[o_alpha + i] += A[i, j]
+        else:
+            fw[o_alpha + (j - n)] -= 1.0
+    scale = 1.0
+    for r in range(m):
+        for i in range(m):
+            scale = max(scale, abs(fw[o_binv + r * m + i]))
+    for r in range(m):
+        s = -1.0
+        for i in range(m):
+            s += fw[o_binv + r * m + i] * fw[o_alpha + i]
+        if not abs(s) <= TOL_ACCURATE * scale * m:
+            return False
+    return True
+
+
+@jit(inline=True)
 def _accurate(A: np.ndarray, iw: np.ndarray, fw: np.ndarray, n: int, m: int) -> bool:
     """Whether the current values and ``y`` satisfy ``[A -I] (x, s) = 0`` and
     ``B^T y = c_B`` to ``TOL_ACCURATE`` (relative): then the optimality (or infeasibility) certificate
@@ -346,12 +377,15 @@ def _core(
         z_out[j] = np.nan
     for i in range(m):
         y_out[i] = np.nan
-    # contradictory bounds: infeasible, no pivoting needed
+    # contradictory bounds: infeasible, no pivoting needed (the workspace's B^{-1} is then not
+    # vouched for: the caller may have changed the matrix since it was computed)
     for j in range(n):
         if cl[j] > cu[j]:
+            iw[5] = 0
             return INFEASIBLE, 0
     for i in range(m):
         if rl[i] > ru[i]:
+            iw[5] = 0
             return INFEASIBLE, 0
     cmax = 0.0
     for j in range(n):
@@ -382,6 +416,8 @@ def _core(
             else:
                 iw[o_state + j] = _FREE
                 fw[o_val + j] = 0.0
+        if keep:
+            keep = _inverse_fits(A, iw, fw)  # a probe: B^{-1} (B 1) = 1, else it is refactorised
         if not keep:
             warm = _refactor(A, iw, fw)
     if not warm:  # the all-logical basis, every structural at a finite bound (or 0 if free)
