@@ -89,18 +89,24 @@ def _member(rng, m: int, n: int, equalities: float) -> tuple[np.ndarray, ...]:
     return c, rl, ru, cl, cu
 
 
-def test_families_with_changed_bounds_and_rows(lp) -> None:
-    """Costs, column and row bounds all drawn again per member: the old basis is often infeasible."""
-    rng = np.random.default_rng(4)
+@pytest.mark.parametrize(("warm", "seed", "n_max", "equalities", "members"),
+                         [(True, 4, 10, 0.5, 5), ("same", 6, 13, 0.7, 6)])
+def test_families_with_changed_bounds_and_rows(lp, warm: bool | str, seed: int, n_max: int, equalities: float,
+                                               members: int) -> None:
+    """Costs, column and row bounds all drawn again per member: the old basis is often infeasible.
+    Warm from the last basis refactorised for the matrix, or (``"same"``: one matrix for the whole
+    family) with the last basis's inverse kept: each member's answer either way (optimal,
+    infeasible and unbounded members all met)."""
+    rng = np.random.default_rng(seed)
     seen = set()
     for _ in range(200):
-        m, n = int(rng.integers(1, 7)), int(rng.integers(1, 10))
+        m, n = int(rng.integers(1, 7)), int(rng.integers(1 if warm is True else 2, n_max))
         a = rng.normal(size=(m, n))
         ws = lp.workspace(m, n)
-        for _ in range(5):
-            c, rl, ru, cl, cu = _member(rng, m, n, 0.5)
-            seen.add(_check(lp, ws, c, a, rl, ru, cl, cu))
-    assert seen == {0, 1, 2}  # optimal, infeasible and unbounded members all met
+        for k in range(members):
+            c, rl, ru, cl, cu = _member(rng, m, n, equalities)
+            seen.add(_check(lp, ws, c, a, rl, ru, cl, cu, warm if k or warm is True else False))
+    assert seen == {0, 1, 2}
 
 
 def test_a_new_matrix_of_the_same_shape(lp) -> None:
@@ -128,21 +134,6 @@ def test_a_warm_start_of_another_shape_is_cold(lp) -> None:
     b = np.array([[1.0, 2.0, 3.0, 4.0]])
     assert _check(lp, ws, np.array([-1.0, 0.0, 0.0, 0.0]), b, np.zeros(1), np.ones(1), np.zeros(4),
                   np.full(4, np.inf)) == 0
-
-
-def test_same_matrix_families_keep_the_inverse(lp) -> None:
-    """Costs and bounds drawn again per member, on one matrix: the kept basis inverse gives each
-    member's answer (optimal, infeasible and unbounded members), as the refactorised one does."""
-    rng = np.random.default_rng(6)
-    seen = set()
-    for _ in range(200):
-        m, n = int(rng.integers(1, 7)), int(rng.integers(2, 13))
-        a = rng.normal(size=(m, n))
-        ws = lp.workspace(m, n)
-        for k in range(6):
-            c, rl, ru, cl, cu = _member(rng, m, n, 0.7)
-            seen.add(_check(lp, ws, c, a, rl, ru, cl, cu, "same" if k else False))
-    assert seen == {0, 1, 2}
 
 
 def test_a_long_same_matrix_chain(lp) -> None:
