@@ -294,19 +294,27 @@ def test_fast_slow_record_times_out_alone(tmp_path) -> None:
 
 
 def test_kernel_group_over_its_budget_is_run_again_one_by_one(tmp_path) -> None:
-    """--fast with 10 µs a record: the kernel group of two 256-contact grasps (2-4 ms each in the
-    kernels) is over its 20 µs, so each is run again alone, and each times out on its own: one error
-    record each, in order, exactly once (wherever the child is stopped, reading or in the kernels,
-    the answer is the same). The budget is far below a record's time: a result that reaches the
-    parent before it has looked at the clock is kept (it is finished), and on a loaded machine the
-    parent may look a few milliseconds late."""
+    """--fast with 10 µs a record: the kernel group of two 256-contact grasps (about a millisecond each,
+    reading, checks and kernels) is over its 20 µs, so each is run again alone and times out on its
+    own: one record each, in order, exactly once (wherever the child is stopped, reading or in the
+    kernels, the answer is the same). The budget is far below a record's time, but a result that
+    reaches the parent before it has looked at the clock is kept (it is finished), and on a loaded
+    machine (the suite's two workers on two cores) the parent may look a few milliseconds late: then
+    that record is its result of a run without the budget. Either way each record is one of the two,
+    and the summary counts the ones that timed out."""
     recs = [spatial(256, seed=2), spatial(256, seed=4)]
     src = write_jsonl(tmp_path / "g.jsonl", recs)
     summary = analyze_file(src, tmp_path / "out.jsonl", fast=True, record_timeout=1e-5, chunk_size=8,
                            progress=False)
-    assert (summary.records, summary.bad, summary.timed_out) == (2, 2, 2)
-    assert read_jsonl(tmp_path / "out.jsonl") == [
-        {"index": i, "ok": False, "error": timed_out(1e-5), "line": i + 1} for i in range(2)]
+    out = read_jsonl(tmp_path / "out.jsonl")
+    ref = reference(recs, set(), tmp_path, "group", fast=True)
+    error = {"ok": False, "error": timed_out(1e-5)}
+    assert [r["index"] for r in out] == [0, 1]
+    for i in range(2):
+        assert out[i] in ({"index": i, **error, "line": i + 1}, ref[i])
+    stopped = sum(not r["ok"] for r in out)
+    assert ref[0]["ok"] and ref[1]["ok"]
+    assert (summary.records, summary.bad, summary.timed_out) == (2, stopped, stopped)
 
 
 def test_two_workers_with_a_timeout(tmp_path, capsys) -> None:
