@@ -23,7 +23,7 @@ from .jit import borrowed, interpreted, jit, prange
 from .linalg import (
     full_column_rank_lstsq,
     full_rank_min_norm_into,
-    full_rank_proved_into,
+    full_rank_solve,
     lstsq_min_norm,
     matvec,
     null_space_basis,
@@ -182,16 +182,7 @@ def closure_rank_and_min_norm_into(w: FloatArray, g: FloatArray, rtol: float, cu
         return rank_of_singular_values(sm, rtol)
     if n_c <= n_q:  # few contacts: a proof first (square: Gauss-Jordan; tall: Householder QR), else one SVD
         if n_c == n_q:
-            square = np.empty((n_q, 2 * n_q))
-            for i in range(n_q):
-                for j in range(n_q):
-                    square[i, j] = w[i, j]
-            if full_rank_proved_into(square, n_q, bound):  # W^+ g = W^-1 g, the inverse the proof made
-                for j in range(n_q):
-                    s = 0.0
-                    for i in range(n_q):
-                        s += square[j, n_q + i] * g[i]
-                    x[j] = s
+            if full_rank_solve(w, g, bound, x):  # W^+ g = W^-1 g
                 return n_q
         elif full_column_rank_lstsq(w, g, bound, x):  # tall, its columns proved independent
             return n_c

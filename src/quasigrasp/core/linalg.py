@@ -34,7 +34,7 @@ __all__ = [
     "full_rank_min_norm",
     "full_rank_min_norm_into",
     "full_rank_proved",
-    "full_rank_proved_into",
+    "full_rank_solve",
     "gram_full_rank_proved",
     "interpreted",
     "least_distance",
@@ -397,17 +397,29 @@ def full_rank_proved_by_svd_of_rows(w: FloatArray, mask: BoolArray, n: int, rtol
     return False
 
 
-def full_rank_proved_into_by_svd(work: FloatArray, n: int, rtol: float) -> bool:
-    """:func:`full_rank_proved_into` interpreted: never proved (as :func:`full_rank_proved_by_svd`)."""
+def full_rank_solve_unproved(a: FloatArray, b: FloatArray, rtol: float, x: FloatArray) -> bool:
+    """:func:`full_rank_solve` interpreted: never proved (as :func:`full_rank_proved_by_svd`)."""
     return False
 
 
-@jit(library=full_rank_proved_into_by_svd, inline=True)
-def full_rank_proved_into(work: FloatArray, n: int, rtol: float) -> bool:
-    """:func:`full_rank_proved` of the square matrix in the left half of ``work`` (n x 2n); when
-    proved, the right half holds its inverse (:func:`proved_by_inverse`), for a caller that solves
-    with it."""
-    return proved_by_inverse(work, n, rtol)
+@jit(library=full_rank_solve_unproved)
+def full_rank_solve(a: FloatArray, b: FloatArray, rtol: float, x: FloatArray) -> bool:
+    """Is the square ``a`` proved to have full numerical rank (:func:`full_rank_proved`)? Then
+    ``x = a^-1 b``, by the inverse the proof made (:func:`proved_by_inverse`), and True; False means
+    only "not proved" (the SVD decides; interpreted, never proved)."""
+    n = a.shape[0]
+    work = np.empty((n, 2 * n))
+    for i in range(n):
+        for k in range(n):
+            work[i, k] = a[i, k]
+    if not proved_by_inverse(work, n, rtol):
+        return False
+    for i in range(n):
+        s = 0.0
+        for k in range(n):
+            s += work[i, n + k] * b[k]
+        x[i] = s
+    return True
 
 
 @jit(library=full_rank_proved_by_svd, inline=True)
